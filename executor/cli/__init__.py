@@ -1,0 +1,63 @@
+"""The ``fcgrasp`` command line.
+
+Each subcommand lives in its own module of this package with two functions:
+``add_parser(subparsers)`` declares its arguments (cheap: no heavy imports at
+module level, so ``fcgrasp plan`` never loads PyBullet or Pinocchio) and
+``run(args) -> int`` does the work and returns the exit code.
+
+Exit codes (DESIGN.md): 0 success, 1 a valid negative answer with its reason,
+2 bad input or usage with a one-line message and no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import warnings
+
+from fcgrasp.errors import FcgraspError, FcgraspWarning
+
+COMMANDS = ("faces", "check")
+
+EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line on stderr and exit 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(EXIT_BAD_INPUT)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser with every subcommand registered."""
+    parser = _OneLineParser(
+        prog="fcgrasp",
+        description="Plan, reach and execute three-finger force-closure grasps.",
+    )
+    subparsers = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
+    for name in COMMANDS:
+        importlib.import_module(f"executor.cli.{name}").add_parser(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the console script; returns the process exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            code = args.run(args)
+        for warning in caught:
+            if issubclass(warning.category, FcgraspWarning):
+                sys.stderr.write(f"fcgrasp: warning: {warning.message}\n")
+        return code
+    except FcgraspError as error:
+        sys.stderr.write(f"fcgrasp: error: {error}\n")
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,55 @@
+"""Arguments and input readers shared by several subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from fcgrasp.errors import InputError
+from fcgrasp.polyhedron import Polyhedron
+
+
+def add_mesh_arguments(parser: argparse.ArgumentParser) -> None:
+    """MESH, --scale and --angle-tolerance."""
+    parser.add_argument("mesh", type=Path, help="mesh file (STL, OBJ, PLY or OFF)")
+    parser.add_argument(
+        "--scale", type=float, default=1.0, help="factor from the mesh's units to metres"
+    )
+    parser.add_argument(
+        "--angle-tolerance",
+        type=float,
+        default=None,
+        metavar="DEG",
+        help="coplanarity tolerance in degrees for grouping triangles into faces",
+    )
+
+
+def load_mesh_argument(args: argparse.Namespace) -> Polyhedron:
+    """The polyhedron named by the mesh arguments."""
+    import numpy as np
+
+    from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
+    from fcgrasp.loading import load_polyhedron
+
+    tolerance = (
+        DEFAULT_ANGLE_TOLERANCE
+        if args.angle_tolerance is None
+        else np.radians(args.angle_tolerance)
+    )
+    return load_polyhedron(args.mesh, scale=args.scale, angle_tolerance=tolerance)
+
+
+def read_json(path: Path) -> dict:
+    """A JSON object from a file, or :class:`InputError` saying what is wrong."""
+    try:
+        document = json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(f"{path}: cannot read ({error})") from None
+    except json.JSONDecodeError as error:
+        raise InputError(f"{path}: not valid JSON ({error.msg} at line {error.lineno})") from None
+    if not isinstance(document, dict):
+        raise InputError(f"{path}: expected a JSON object")
+    return document

@@ -1,0 +1,51 @@
+"""Shared output helpers of the CLI: JSON documents and plain-text tables."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+SCHEMA = 1
+
+
+def to_jsonable(value):
+    """Recursively turn NumPy arrays and scalars into JSON-serialisable values."""
+    if isinstance(value, dict):
+        return {key: to_jsonable(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [to_jsonable(item) for item in value]
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, float):
+        return round(value, 12)
+    return value
+
+
+def print_json(document: dict) -> None:
+    """Print a JSON document with the schema version first."""
+    sys.stdout.write(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+
+
+def format_table(headers: Sequence[str], rows: Sequence[Sequence]) -> str:
+    """A left-aligned plain-text table."""
+    cells = [[str(h) for h in headers]] + [[_cell(value) for value in row] for row in rows]
+    widths = [max(len(row[i]) for row in cells) for i in range(len(headers))]
+    lines = [
+        "  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True))
+        for row in cells
+    ]
+    lines.insert(1, "  ".join("-" * width for width in widths))
+    return "\n".join(line.rstrip() for line in lines)
+
+
+def _cell(value) -> str:
+    if isinstance(value, float | np.floating):
+        return f"{value + 0.0:.4g}"
+    if isinstance(value, np.ndarray | list | tuple):
+        return "[" + ", ".join(_cell(v) for v in value) + "]"
+    return str(value)

@@ -1,0 +1,128 @@
+"""Grouping adjacent coplanar triangles into planar faces.
+
+Two triangles that share an edge belong to the same face when the angle
+between their normals is below a tolerance; a face is a connected component
+of that relation. Everything is vectorised over triangles and edges; only the
+boundary chaining of faces made of several triangles runs in Python.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from fcgrasp.polyhedron import Face
+
+DEFAULT_ANGLE_TOLERANCE = np.radians(0.01)
+"""Default coplanarity tolerance (radians): exact CAD-style meshes need no more."""
+
+
+def group_faces(mesh: trimesh.Trimesh, angle_tolerance: float) -> np.ndarray:
+    """Label each triangle with its planar face id, numbered by first triangle index."""
+    n = len(mesh.faces)
+    pairs = mesh.face_adjacency
+    coplanar = pairs[mesh.face_adjacency_angles < angle_tolerance]
+    graph = coo_matrix((np.ones(len(coplanar)), (coplanar[:, 0], coplanar[:, 1])), shape=(n, n))
+    _, labels = connected_components(graph, directed=False)
+    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    rank = np.empty(len(first), dtype=int)
+    rank[np.argsort(first)] = np.arange(len(first))
+    return rank[inverse]
+
+
+def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
+    """The :class:`Face` objects of a labelled mesh (outward-wound triangles)."""
+    count = int(labels.max()) + 1
+    triangles = mesh.triangles
+    areas = mesh.area_faces
+    outward = np.zeros((count, 3))
+    np.add.at(outward, labels, mesh.face_normals * areas[:, None])
+    inward = -outward / np.linalg.norm(outward, axis=1, keepdims=True)
+    face_area = np.bincount(labels, weights=areas, minlength=count)
+    centroids = np.zeros((count, 3))
+    np.add.at(centroids, labels, triangles.mean(axis=1) * areas[:, None])
+    centroids /= face_area[:, None]
+    offsets = np.einsum("ij,ij->i", inward, centroids)
+
+    boundaries = _boundary_loops(mesh, labels, count)
+    order = np.argsort(labels, kind="stable")
+    split = np.cumsum(np.bincount(labels, minlength=count))[:-1]
+    triangles_of = np.split(triangles[order], split)
+    faces = []
+    for face_id in range(count):
+        loops = [mesh.vertices[loop] for loop in boundaries[face_id]]
+        loops = [_drop_collinear(loop) for loop in loops]
+        signed = [_signed_area(loop, -inward[face_id]) for loop in loops]
+        outer = int(np.argmax(signed))
+        faces.append(
+            Face(
+                id=face_id,
+                vertices=loops[outer],
+                holes=tuple(loop for i, loop in enumerate(loops) if i != outer),
+                normal=inward[face_id],
+                area=float(face_area[face_id]),
+                centroid=centroids[face_id],
+                offset=float(offsets[face_id]),
+                triangles=triangles_of[face_id],
+            )
+        )
+    return tuple(faces)
+
+
+def _boundary_loops(mesh: trimesh.Trimesh, labels: np.ndarray, count: int) -> list[list]:
+    """Vertex-index loops bounding each face, wound as the triangles are."""
+    directed = mesh.edges  # (3m, 2), edge k belongs to triangle k // 3
+    edge_face = labels[np.arange(len(directed)) // 3]
+    unique_id = mesh.edges_unique_inverse
+    # In a closed manifold mesh each undirected edge has exactly two directed uses.
+    by_edge = np.argsort(unique_id, kind="stable").reshape(-1, 2)
+    same_face = edge_face[by_edge[:, 0]] == edge_face[by_edge[:, 1]]
+    is_boundary = np.ones(len(directed), dtype=bool)
+    is_boundary[by_edge[same_face].ravel()] = False
+
+    loops: list[list] = [[] for _ in range(count)]
+    sizes = np.bincount(labels, minlength=count)
+    single = sizes[labels] == 1
+    for triangle_index in np.flatnonzero(single):
+        loops[labels[triangle_index]].append(list(mesh.faces[triangle_index]))
+
+    keep = is_boundary & ~single[np.arange(len(directed)) // 3]
+    successors: dict[int, dict[int, list[int]]] = {}
+    for (start, end), face_id in zip(
+        directed[keep].tolist(), edge_face[keep].tolist(), strict=True
+    ):
+        successors.setdefault(face_id, {}).setdefault(start, []).append(end)
+    for face_id, nexts in successors.items():
+        while nexts:
+            start = min(nexts)
+            loop = [start]
+            current = start
+            while True:
+                following = nexts[current].pop()
+                if not nexts[current]:
+                    del nexts[current]
+                if following == start:
+                    break
+                loop.append(following)
+                current = following
+            loops[face_id].append(loop)
+    return loops
+
+
+def _signed_area(loop: np.ndarray, axis: np.ndarray) -> float:
+    """Area of a planar 3-D loop, positive when counter-clockwise about ``axis``."""
+    cross = np.cross(loop, np.roll(loop, -1, axis=0)).sum(axis=0)
+    return 0.5 * float(cross @ axis)
+
+
+def _drop_collinear(loop: np.ndarray, tolerance: float = 1e-9) -> np.ndarray:
+    """The loop without vertices lying on the segment between their neighbours."""
+    previous = np.roll(loop, 1, axis=0)
+    following = np.roll(loop, -1, axis=0)
+    a, b = loop - previous, following - loop
+    cross = np.linalg.norm(np.cross(a, b), axis=1)
+    scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
+    keep = cross > tolerance * np.maximum(scale, 1e-300)
+    return loop[keep] if keep.sum() >= 3 else loop

@@ -1,0 +1,160 @@
+"""Reading meshes into :class:`~fcgrasp.polyhedron.Polyhedron`, with validation.
+
+Bad input raises :class:`~fcgrasp.errors.MeshError` naming the problem; defects
+that can be fixed (duplicate vertices in an indexed format, inconsistent
+winding) are fixed and reported as :class:`~fcgrasp.errors.FcgraspWarning`.
+STL stores every triangle's corners separately, so merging them is that
+format's normal reading, not a defect, and is not reported.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from fcgrasp.errors import FcgraspWarning, InputError, MeshError
+from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_faces, group_faces
+from fcgrasp.polyhedron import Polyhedron
+from fcgrasp.support import table_support_faces
+
+FORMATS = ("stl", "obj", "ply", "off")
+
+MERGE_DIGITS = 9
+"""Vertices closer than 10^-9 of the mesh's size are the same vertex."""
+
+
+def load_polyhedron(
+    path: str | Path,
+    scale: float = 1.0,
+    angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE,
+) -> Polyhedron:
+    """Read an STL, OBJ, PLY or OFF file; ``scale`` converts its units to metres."""
+    path = Path(path)
+    file_type = path.suffix.lower().lstrip(".")
+    if file_type not in FORMATS:
+        raise MeshError(
+            f"{path}: unknown mesh format {path.suffix or '(none)'!r}; "
+            f"expected one of {', '.join('.' + f for f in FORMATS)}"
+        )
+    if not path.is_file():
+        raise MeshError(f"{path}: no such file")
+    if path.stat().st_size == 0:
+        raise MeshError(f"{path}: the file is empty")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            loaded = trimesh.load_mesh(str(path), file_type=file_type, process=False)
+    except Exception as error:  # trimesh raises many types for unreadable files
+        raise MeshError(f"{path}: cannot read the {file_type.upper()} file ({error})") from None
+    if isinstance(loaded, trimesh.Scene):
+        geometries = list(loaded.geometry.values())
+        loaded = trimesh.util.concatenate(geometries) if geometries else trimesh.Trimesh()
+    vertices = np.asarray(getattr(loaded, "vertices", np.empty((0, 3))), dtype=float)
+    triangles = np.asarray(getattr(loaded, "faces", np.empty((0, 3))), dtype=np.int64)
+    return polyhedron_from_arrays(
+        vertices,
+        triangles,
+        source=str(path),
+        scale=scale,
+        angle_tolerance=angle_tolerance,
+        report_duplicates=file_type != "stl",
+    )
+
+
+def polyhedron_from_arrays(
+    vertices: np.ndarray,
+    triangles: np.ndarray,
+    source: str = "<arrays>",
+    scale: float = 1.0,
+    angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE,
+    report_duplicates: bool = True,
+) -> Polyhedron:
+    """Validate a triangle mesh and build its polyhedron model."""
+    if not (np.isfinite(scale) and scale > 0):
+        raise InputError(f"scale must be a positive number, got {scale}")
+    if not (np.isfinite(angle_tolerance) and 0 <= angle_tolerance < np.pi / 2):
+        raise InputError(f"angle tolerance must be in [0, pi/2) radians, got {angle_tolerance}")
+    vertices = np.asarray(vertices, dtype=float).reshape(-1, 3) * scale
+    triangles = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    if len(triangles) == 0 or len(vertices) == 0:
+        raise MeshError(f"{source}: the mesh has no triangles")
+    if not np.isfinite(vertices).all():
+        raise MeshError(f"{source}: vertex coordinates contain NaN or infinite values")
+    if triangles.min() < 0 or triangles.max() >= len(vertices):
+        raise MeshError(f"{source}: a triangle refers to a vertex that does not exist")
+
+    mesh = trimesh.Trimesh(vertices, triangles, process=False, validate=False)
+    size = float(np.ptp(vertices, axis=0).max())
+    before = len(mesh.vertices)
+    mesh.merge_vertices(digits_vertex=MERGE_DIGITS - int(np.floor(np.log10(max(size, 1e-300)))))
+    if report_duplicates and len(mesh.vertices) < before:
+        warnings.warn(
+            f"{source}: merged {before - len(mesh.vertices)} duplicate vertices",
+            FcgraspWarning,
+            stacklevel=2,
+        )
+    _check_triangles(mesh, source, size)
+    _check_closed_and_connected(mesh, source)
+    _orient(mesh, source)
+
+    labels = group_faces(mesh, angle_tolerance)
+    faces = build_faces(mesh, labels)
+    vertices = np.array(mesh.vertices)
+    return Polyhedron(
+        source=source,
+        vertices=vertices,
+        triangles=np.array(mesh.faces),
+        faces=faces,
+        center_of_mass=np.array(mesh.center_mass),
+        volume=float(mesh.volume),
+        support_faces=table_support_faces(faces, vertices),
+    )
+
+
+def _check_triangles(mesh: trimesh.Trimesh, source: str, size: float) -> None:
+    """Reject triangles that collapse after merging: repeated corners or zero area."""
+    corners = np.sort(mesh.faces, axis=1)
+    repeated = (corners[:, 0] == corners[:, 1]) | (corners[:, 1] == corners[:, 2])
+    flat = mesh.area_faces <= 1e-12 * size**2
+    degenerate = np.flatnonzero(repeated | flat)
+    if len(degenerate):
+        raise MeshError(
+            f"{source}: {len(degenerate)} degenerate triangle(s) of zero area "
+            f"(first: triangle {degenerate[0]})"
+        )
+
+
+def _check_closed_and_connected(mesh: trimesh.Trimesh, source: str) -> None:
+    """Every edge shared by exactly two triangles, and one connected body."""
+    edge_uses = np.bincount(mesh.edges_unique_inverse)
+    if (edge_uses != 2).any():
+        open_edges = int((edge_uses == 1).sum())
+        shared = int((edge_uses > 2).sum())
+        detail = f"{open_edges} open edge(s)" if open_edges else f"{shared} edge(s) shared by >2"
+        raise MeshError(f"{source}: the mesh is not closed after vertex merging ({detail})")
+    bodies = trimesh.graph.connected_components(
+        mesh.face_adjacency, nodes=np.arange(len(mesh.faces)), min_len=1
+    )
+    if len(bodies) > 1:
+        raise MeshError(f"{source}: the mesh has {len(bodies)} disconnected bodies; expected one")
+
+
+def _orient(mesh: trimesh.Trimesh, source: str) -> None:
+    """Fix inconsistent winding (warning); reject zero or negative volume."""
+    if not mesh.is_winding_consistent:
+        trimesh.repair.fix_normals(mesh)
+        warnings.warn(
+            f"{source}: fixed inconsistent triangle winding", FcgraspWarning, stacklevel=3
+        )
+    volume = float(mesh.volume)
+    size = float(np.ptp(mesh.vertices, axis=0).max())
+    if abs(volume) <= 1e-9 * size**3:
+        raise MeshError(f"{source}: the mesh has zero volume")
+    if volume < 0:
+        raise MeshError(
+            f"{source}: the mesh has negative volume ({volume:.3g} m^3): "
+            "its triangles are wound inside out"
+        )

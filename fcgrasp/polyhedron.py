@@ -1,0 +1,113 @@
+"""The polyhedron model: a closed triangle mesh grouped into planar faces.
+
+A :class:`Polyhedron` is what every planner stage reads: its planar faces
+(polygons with inward normals, the paper's A_i and n_i), its centre of mass
+c_m, and which faces rest on the table (support faces, not contactable).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import trimesh
+
+from fcgrasp.errors import InputError
+
+
+@dataclass(frozen=True, eq=False)
+class Face:
+    """A planar face of the polyhedron (the paper's A_i).
+
+    ``vertices`` is the outer boundary, counter-clockwise seen from outside;
+    ``holes`` are inner boundaries (clockwise seen from outside). The plane is
+    ``normal · x = offset`` with ``normal`` the inward unit normal n_i.
+    ``triangles`` holds the face's triangles as a (t, 3, 3) array.
+    """
+
+    id: int
+    vertices: np.ndarray
+    holes: tuple[np.ndarray, ...]
+    normal: np.ndarray
+    area: float
+    centroid: np.ndarray
+    offset: float
+    triangles: np.ndarray
+
+    @cached_property
+    def frame(self) -> np.ndarray:
+        """A (3, 3) matrix of rows (u, v, -normal): a right-handed 2-D frame in the face plane.
+
+        Coordinates ``((x - centroid) @ u, (x - centroid) @ v)`` keep the outer
+        boundary counter-clockwise.
+        """
+        outward = -self.normal
+        seed = np.eye(3)[int(np.argmin(np.abs(outward)))]
+        u = np.cross(seed, outward)
+        u /= np.linalg.norm(u)
+        v = np.cross(outward, u)
+        return np.array([u, v, outward])
+
+    def to_2d(self, points: np.ndarray) -> np.ndarray:
+        """Coordinates of 3-D points (projected on the face plane) in :attr:`frame`."""
+        return (np.asarray(points, dtype=float) - self.centroid) @ self.frame[:2].T
+
+    def to_3d(self, points_2d: np.ndarray) -> np.ndarray:
+        """3-D points of the face plane from coordinates in :attr:`frame`."""
+        return self.centroid + np.asarray(points_2d, dtype=float) @ self.frame[:2]
+
+
+@dataclass(frozen=True, eq=False)
+class Polyhedron:
+    """A closed, connected, consistently wound polyhedron in its own frame (metres).
+
+    ``support_faces`` are the ids of the faces that rest on the table and so
+    cannot be contacted; by default those lying in the plane z = min z with
+    inward normal +z (DESIGN.md, conventions).
+    """
+
+    source: str
+    vertices: np.ndarray
+    triangles: np.ndarray
+    faces: tuple[Face, ...]
+    center_of_mass: np.ndarray
+    volume: float
+    support_faces: tuple[int, ...]
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """Axis-aligned bounding box as a (2, 3) array: min corner, max corner."""
+        return np.array([self.vertices.min(axis=0), self.vertices.max(axis=0)])
+
+    @cached_property
+    def mesh(self) -> trimesh.Trimesh:
+        """The triangle mesh as a trimesh object (outward winding)."""
+        return trimesh.Trimesh(self.vertices, self.triangles, process=False)
+
+    @cached_property
+    def convex_hull(self) -> trimesh.Trimesh:
+        """The convex hull of the vertices."""
+        return self.mesh.convex_hull
+
+    @property
+    def torque_scale(self) -> float:
+        """ρ: the largest distance from the centre of mass to a vertex (metres)."""
+        return float(np.linalg.norm(self.vertices - self.center_of_mass, axis=1).max())
+
+    @property
+    def contactable_faces(self) -> tuple[Face, ...]:
+        """The faces a finger may touch: all but the support faces."""
+        support = set(self.support_faces)
+        return tuple(face for face in self.faces if face.id not in support)
+
+    def with_support_faces(self, face_ids: tuple[int, ...] | list[int]) -> Polyhedron:
+        """A copy whose support faces are ``face_ids`` (validated)."""
+        ids = tuple(sorted({int(i) for i in face_ids}))
+        unknown = [i for i in ids if not 0 <= i < len(self.faces)]
+        if unknown:
+            raise InputError(
+                f"support face {unknown[0]} does not exist (faces are 0..{len(self.faces) - 1})"
+            )
+        return dataclasses.replace(self, support_faces=ids)

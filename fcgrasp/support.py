@@ -1,0 +1,83 @@
+"""Support faces and resting poses: how the object stands on the table.
+
+The table is the plane z = min z of the object frame and gravity is along -z
+(DESIGN.md). The faces lying in that plane carry the object and cannot be
+contacted by a finger.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from shapely.geometry import Point, Polygon
+
+from fcgrasp.polyhedron import Face, Polyhedron
+
+TABLE_NORMAL_TOLERANCE = np.radians(0.5)
+"""A support face's inward normal is within this angle of +z (radians)."""
+
+
+def table_support_faces(faces: tuple[Face, ...], vertices: np.ndarray) -> tuple[int, ...]:
+    """Ids of the faces lying in the table plane z = min z, inward normal +z."""
+    z_min = float(vertices[:, 2].min())
+    height_tolerance = 1e-6 * float(np.ptp(vertices, axis=0).max())
+    return tuple(
+        face.id
+        for face in faces
+        if face.normal[2] > np.cos(TABLE_NORMAL_TOLERANCE)
+        and np.all(np.abs(face.vertices[:, 2] - z_min) <= height_tolerance)
+    )
+
+
+def stable_resting_rotation(polyhedron: Polyhedron) -> np.ndarray:
+    """The rotation (3x3) that puts the object on its most stable facet.
+
+    Candidates are the facets of the convex hull whose supporting polygon
+    contains the projection of the centre of mass; the most stable is the one
+    whose centre of mass is lowest above it (least potential energy), ties
+    broken by the larger distance from the projected centre of mass to the
+    facet's boundary, then by facet order. Deterministic: no sampling.
+    """
+    hull = polyhedron.convex_hull
+    com = polyhedron.center_of_mass
+    best_key, best_rotation = None, None
+    for facet_index, normal in enumerate(hull.facets_normal):
+        triangles = hull.faces[hull.facets[facet_index]]
+        rotation = _rotation_taking(normal, np.array([0.0, 0.0, -1.0]))
+        points = hull.vertices[np.unique(triangles)] @ rotation.T
+        outline = Polygon(points[:, :2]).convex_hull
+        centre = Point((rotation @ com)[:2])
+        if not outline.contains(centre):
+            continue
+        height = float((rotation @ com)[2] - points[:, 2].mean())
+        key = (round(height, 9), -outline.exterior.distance(centre), facet_index)
+        if best_key is None or key < best_key:
+            best_key, best_rotation = key, rotation
+    if best_rotation is None:  # every hull facet tips: keep the pose as given
+        return np.eye(3)
+    return best_rotation
+
+
+def resting_pose(polyhedron: Polyhedron) -> np.ndarray:
+    """A 4x4 transform putting the object on its most stable facet, resting on z = 0."""
+    rotation = stable_resting_rotation(polyhedron)
+    transform = np.eye(4)
+    transform[:3, :3] = rotation
+    transform[2, 3] = -float((polyhedron.vertices @ rotation.T)[:, 2].min())
+    return transform
+
+
+def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The shortest rotation taking unit vector ``a`` to unit vector ``b``."""
+    a = a / np.linalg.norm(a)
+    axis = np.cross(a, b)
+    sine, cosine = np.linalg.norm(axis), float(a @ b)
+    if sine < 1e-12:
+        if cosine > 0:
+            return np.eye(3)
+        perpendicular = np.eye(3)[int(np.argmin(np.abs(a)))]
+        axis = np.cross(a, perpendicular)
+        axis /= np.linalg.norm(axis)
+        return 2.0 * np.outer(axis, axis) - np.eye(3)
+    axis /= sine
+    skew = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + sine * skew + (1 - cosine) * skew @ skew

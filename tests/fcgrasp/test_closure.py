@@ -1,0 +1,124 @@
+"""The independent force-closure test against hand-worked cases and a second method (an LP)."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import linprog
+
+from fcgrasp.closure import check_force_closure, contact_wrenches
+from fcgrasp.errors import InputError
+
+COM = np.zeros(3)
+RHO = np.sqrt(3) * 0.025  # half-diagonal of a 5 cm cube centred at the origin
+
+
+def origin_strictly_inside_by_lp(wrenches: np.ndarray) -> bool:
+    """Second method: interior iff rank 6 and a vanishing combination with all weights > 0.
+
+    LP: maximise t s.t. W^T λ = 0, Σλ = 1, λ_i >= t.
+    """
+    if np.linalg.matrix_rank(wrenches, tol=1e-10) < 6:
+        return False
+    k = len(wrenches)
+    cost = np.zeros(k + 1)
+    cost[-1] = -1.0
+    a_eq = np.zeros((7, k + 1))
+    a_eq[:6, :k] = wrenches.T
+    a_eq[6, :k] = 1.0
+    b_eq = np.zeros(7)
+    b_eq[6] = 1.0
+    a_ub = np.hstack([-np.eye(k), np.ones((k, 1))])
+    result = linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=np.zeros(k),
+        A_eq=a_eq,
+        b_eq=b_eq,
+        bounds=[(0, None)] * k + [(None, None)],
+        method="highs",
+    )
+    return bool(result.status == 0 and -result.fun > 1e-9)
+
+
+def verdicts(points, normals, mu):
+    result = check_force_closure(points, normals, mu, COM, RHO)
+    lp = origin_strictly_inside_by_lp(contact_wrenches(points, normals, mu, COM, RHO))
+    return result, lp
+
+
+def test_cube_antipodal_pair_and_thumb_is_force_closure():
+    points = [[-0.025, 0.0, 0.0], [0.025, 0.0, 0.0], [0.0, -0.025, 0.0]]
+    normals = [[1, 0, 0], [-1, 0, 0], [0, 1, 0]]
+    result, lp = verdicts(points, normals, 0.5)
+    assert result.force_closure and lp
+    assert result.epsilon > 0.01
+
+
+def test_triangular_prism_three_contacts_120_degrees_apart():
+    angles = np.radians([90, 210, 330])
+    outward = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(3)])
+    points = 0.02 * outward
+    result, lp = verdicts(points, -outward, 0.5)
+    assert result.force_closure and lp
+
+
+def test_frictionless_three_contacts_never_close():
+    angles = np.radians([90, 210, 330])
+    outward = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(3)])
+    result, lp = verdicts(0.02 * outward, -outward, 0.0)
+    assert not result.force_closure and not lp
+    assert result.epsilon == 0.0
+
+
+def test_three_contacts_on_one_face_do_not_close():
+    points = [[0.0, 0.0, 0.025], [0.01, 0.0, 0.025], [0.0, 0.01, 0.025]]
+    normals = [[0, 0, -1]] * 3
+    result, lp = verdicts(points, normals, 0.8)
+    assert not result.force_closure and not lp
+
+
+def test_collinear_contacts_do_not_close():
+    # Three contacts on the x axis: no torque about that axis can be resisted.
+    points = [[-0.025, 0.0, 0.0], [0.025, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    normals = [[1, 0, 0], [-1, 0, 0], [0, 0, 1]]
+    result, lp = verdicts(points, normals, 0.5)
+    assert not result.force_closure and not lp
+
+
+def test_epsilon_grows_with_friction():
+    points = [[-0.025, 0.0, 0.0], [0.025, 0.0, 0.0], [0.0, -0.025, 0.0]]
+    normals = [[1, 0, 0], [-1, 0, 0], [0, 1, 0]]
+    low = check_force_closure(points, normals, 0.3, COM, RHO).epsilon
+    high = check_force_closure(points, normals, 0.8, COM, RHO).epsilon
+    assert 0 < low < high
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.floats(-1, 1), min_size=9, max_size=9),
+    st.lists(st.floats(-1, 1), min_size=9, max_size=9),
+    st.floats(0.05, 1.0),
+)
+def test_flag_agrees_with_linear_program(raw_points, raw_normals, mu):
+    points = 0.03 * np.array(raw_points).reshape(3, 3)
+    normals = np.array(raw_normals).reshape(3, 3)
+    if (np.linalg.norm(normals, axis=1) < 1e-3).any():
+        return
+    result, lp = verdicts(points, normals, mu)
+    if abs(result.epsilon) > 1e-7 or not result.force_closure:
+        assert result.force_closure == lp
+
+
+@pytest.mark.parametrize(
+    "points, normals, mu, message",
+    [
+        ([[0, 0, 0]], [[0, 0, 0]], 0.5, "zero length"),
+        ([[0, 0, np.nan]], [[0, 0, 1]], 0.5, "finite"),
+        ([[0, 0, 0]], [[0, 0, 1]], -1.0, "mu"),
+        ([[0, 0, 0], [1, 0, 0]], [[0, 0, 1]], 0.5, "one normal"),
+    ],
+)
+def test_bad_input_raises_input_error(points, normals, mu, message):
+    with pytest.raises(InputError, match=message):
+        check_force_closure(points, normals, mu, COM, RHO)
