@@ -1,0 +1,178 @@
+"""The data of a fingertip-force problem, validated once, and its constraint matrices.
+
+A :class:`ForceProblem` is what the force QP (:mod:`executor.forces`) and the
+force-distribution analysis (:mod:`executor.capacity`) both take: contacts,
+friction, the object's mass and centre of mass, gravity, an external wrench
+and the fingers' normal-force limits. SI units, object frame, inward normals.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from executor.grasp_map import (
+    STANDARD_GRAVITY,
+    contact_frames,
+    grasp_map,
+    load_wrench,
+    normal_rows,
+    pyramid_rows,
+)
+from fcgrasp.errors import InputError
+
+DEFAULT_CONE_SIDES = 8
+DEFAULT_MARGIN = 0.2
+"""Fraction of μ kept in reserve: forces are planned in the cone of (1 − margin) μ."""
+DEFAULT_F_MIN = 0.5
+"""N: every finger keeps pressing at least this much, so no contact opens."""
+DEFAULT_F_MAX = 20.0
+"""N: a fingertip's largest normal force (the CLI's --f-max)."""
+MARGIN_FLOOR = 1e-6
+"""With margin 0 the pyramid still shrinks by this fraction, so solver tolerances
+cannot push a force out of the true cone."""
+
+
+@dataclass(frozen=True, eq=False)
+class ForceProblem:
+    """Contacts, friction, load and limits of one fingertip-force problem.
+
+    ``points`` and ``normals`` are (k, 3), one row per finger in the order of
+    ``fingers``; ``f_min``/``f_max`` are per finger (a scalar is broadcast).
+    ``external_wrench`` is [F; τ] about the centre of mass, on top of the weight.
+    """
+
+    points: np.ndarray
+    normals: np.ndarray
+    mu: float
+    center_of_mass: np.ndarray
+    mass: float
+    gravity: np.ndarray = field(default_factory=lambda: np.array(STANDARD_GRAVITY))
+    external_wrench: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    f_min: np.ndarray | float = DEFAULT_F_MIN
+    f_max: np.ndarray | float = DEFAULT_F_MAX
+    cone_sides: int = DEFAULT_CONE_SIDES
+    margin: float = DEFAULT_MARGIN
+    fingers: tuple[int, ...] = (1, 2, 3)
+
+    def __post_init__(self) -> None:
+        points = _array(self.points, "contact points").reshape(-1, 3)
+        k = len(points)
+        values = {
+            "points": points,
+            "normals": _array(self.normals, "contact normals"),
+            "center_of_mass": _array(self.center_of_mass, "the centre of mass"),
+            "gravity": _array(self.gravity, "gravity"),
+            "external_wrench": _array(self.external_wrench, "the external wrench"),
+            "f_min": np.broadcast_to(_array(self.f_min, "f_min"), (k,)).copy()
+            if np.size(self.f_min) in (1, k)
+            else None,
+            "f_max": np.broadcast_to(_array(self.f_max, "f_max", finite=False), (k,)).copy()
+            if np.size(self.f_max) in (1, k)
+            else None,
+        }
+        _validate(self, k, values)
+        values["normals"] = values["normals"] / np.linalg.norm(
+            values["normals"], axis=1, keepdims=True
+        )
+        values.update(mu=float(self.mu), mass=float(self.mass), margin=float(self.margin))
+        values.update(fingers=tuple(int(f) for f in self.fingers))
+        for name, value in values.items():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @property
+    def count(self) -> int:
+        """The number of contacts k."""
+        return len(self.points)
+
+    def load(self) -> np.ndarray:
+        """The (6,) wrench w the fingers must balance (G f + w = 0)."""
+        return load_wrench(self.mass, self.gravity, self.external_wrench)
+
+    def replace(self, **changes) -> ForceProblem:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def same_structure(self, other: ForceProblem) -> bool:
+        """True when only the load and force limits differ (the QP matrices are equal)."""
+        return (
+            self.mu == other.mu
+            and self.cone_sides == other.cone_sides
+            and self.margin == other.margin
+            and np.array_equal(self.points, other.points)
+            and np.array_equal(self.normals, other.normals)
+            and np.array_equal(self.center_of_mass, other.center_of_mass)
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class ConstraintMatrices:
+    """The linear model of a problem: frames, grasp map, pyramid rows and normal rows.
+
+    ``pyramid`` is built for the friction coefficient ``mu_planned``; C f <= 0.
+    """
+
+    frames: np.ndarray
+    grasp: np.ndarray
+    pyramid: np.ndarray
+    normal: np.ndarray
+    mu_planned: float
+
+
+def constraint_matrices(problem: ForceProblem, margin: float | None = None) -> ConstraintMatrices:
+    """The matrices of ``problem`` with the pyramid of (1 − margin) μ (default: its margin)."""
+    margin = problem.margin if margin is None else margin
+    mu_planned = problem.mu * (1.0 - max(margin, MARGIN_FLOOR))
+    frames = contact_frames(problem.normals)
+    return ConstraintMatrices(
+        frames=frames,
+        grasp=grasp_map(problem.points, problem.center_of_mass),
+        pyramid=pyramid_rows(frames, mu_planned, problem.cone_sides),
+        normal=normal_rows(frames),
+        mu_planned=mu_planned,
+    )
+
+
+def _array(value, what: str, finite: bool = True) -> np.ndarray:
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be numbers, got {value!r}") from None
+    if np.isnan(array).any() or (finite and not np.isfinite(array).all()):
+        raise InputError(f"{what} must be finite numbers")
+    return array
+
+
+def _validate(problem: ForceProblem, k: int, values: dict) -> None:
+    """Raise :class:`InputError` for a problem the QP cannot take."""
+    if k == 0:
+        raise InputError("a force problem needs at least one contact")
+    if values["normals"].shape != (k, 3):
+        raise InputError("each contact needs one normal [nx, ny, nz]")
+    if (np.linalg.norm(values["normals"], axis=1) < 1e-12).any():
+        raise InputError("a contact normal has zero length")
+    for name, shape in (("center_of_mass", (3,)), ("gravity", (3,)), ("external_wrench", (6,))):
+        if values[name].shape != shape:
+            raise InputError(f"{name.replace('_', ' ')} must have {shape[0]} values")
+    if len(problem.fingers) != k:
+        raise InputError(f"{k} contacts but {len(problem.fingers)} finger numbers")
+    if not (np.isfinite(problem.mu) and problem.mu > 0):
+        raise InputError(f"mu must be a positive number, got {problem.mu}")
+    if not (np.isfinite(problem.mass) and problem.mass >= 0):
+        raise InputError(f"the mass must be a non-negative number of kg, got {problem.mass}")
+    if not (isinstance(problem.cone_sides, int | np.integer) and problem.cone_sides >= 3):
+        sides = problem.cone_sides
+        raise InputError(f"the friction pyramid needs an integer >= 3 sides, got {sides}")
+    if not (np.isfinite(problem.margin) and 0.0 <= problem.margin < 1.0):
+        raise InputError(f"the friction margin must be in [0, 1), got {problem.margin}")
+    f_min, f_max = values["f_min"], values["f_max"]
+    if f_min is None or f_max is None:
+        raise InputError(f"f_min and f_max must be one number or one per finger ({k})")
+    if (f_min < 0).any():
+        raise InputError(f"f_min must be >= 0 N, got {f_min.tolist()}")
+    if (f_max < f_min).any() or (f_max <= 0).any():
+        raise InputError(f"f_max must be positive and >= f_min, got {f_max.tolist()}")
