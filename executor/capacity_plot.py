@@ -1,0 +1,85 @@
+"""A PNG picture of a grasp's capacity: the force and torque capacity surfaces.
+
+Each direction d of the Fibonacci sphere is drawn at s(d)·d, s the capacity
+along d; the points are joined by the sphere's triangulation (the convex hull
+of the unit directions) and coloured by s. The weakest direction is marked.
+Uses matplotlib's object API with the Agg canvas: no global backend, no display.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from executor.capacity import CapacityResult
+from fcgrasp.errors import InputError
+
+
+def plot_capacity(result: CapacityResult, path: str | Path, title: str | None = None) -> Path:
+    """Write the capacity picture of ``result`` to ``path`` (PNG) and return the path."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from scipy.spatial import ConvexHull
+
+    if not result.holds_load:
+        raise InputError("the grasp cannot hold its load: there is no capacity to plot")
+    if len(result.directions) < 4:
+        raise InputError("a capacity plot needs at least 4 directions")
+    triangles = ConvexHull(result.directions).simplices
+    figure = Figure(figsize=(11, 5.2), dpi=110)
+    FigureCanvasAgg(figure)
+    panels = (
+        (result.force, "extra force", "N"),
+        (result.torque, "extra torque about the centre of mass", "N·m"),
+    )
+    for index, (values, label, unit) in enumerate(panels, start=1):
+        axes = figure.add_subplot(1, 2, index, projection="3d")
+        _surface(figure, axes, result.directions, np.asarray(values), triangles, unit)
+        axes.set_title(f"{label} ({unit})\nmin {np.min(values):.3g} {unit}", fontsize=10)
+    problem = result.problem
+    figure.suptitle(
+        title
+        or (
+            f"grasp capacity: mass {problem.mass:g} kg, mu {problem.mu:g}, "
+            f"f_n in [{problem.f_min.min():g}, {problem.f_max.max():g}] N, "
+            f"{len(result.directions)} directions"
+        ),
+        fontsize=11,
+    )
+    path = Path(path)
+    figure.savefig(path, format="png")
+    return path
+
+
+def _surface(figure, axes, directions, values, triangles, unit: str) -> None:
+    """One capacity surface, coloured by magnitude, with the weakest direction marked."""
+    from matplotlib import cm
+    from matplotlib.colors import Normalize
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    finite = np.isfinite(values)
+    if not finite.any():
+        axes.text2D(0.5, 0.5, "unbounded in every direction", transform=axes.transAxes)
+        return
+    top = float(values[finite].max())
+    shown = np.where(finite, values, top)  # unbounded directions drawn at the largest finite
+    points = directions * shown[:, None]
+    norm = Normalize(vmin=0.0, vmax=top if top > 0 else 1.0)
+    colours = cm.viridis(norm(shown[triangles].mean(axis=1)))
+    mesh = Poly3DCollection(points[triangles], facecolors=colours, edgecolors="k", linewidths=0.2)
+    mesh.set_alpha(0.6)
+    axes.add_collection3d(mesh)
+    weakest = int(np.argmin(values))
+    tip = points[weakest]
+    axes.plot([0, tip[0]], [0, tip[1]], [0, tip[2]], color="red", linewidth=2)
+    axes.scatter(*tip, color="red", s=25)
+    reach = max(top, 1e-9) * 1.05
+    for setter in (axes.set_xlim, axes.set_ylim, axes.set_zlim):
+        setter(-reach, reach)
+    axes.set_box_aspect((1, 1, 1))
+    axes.set_xlabel("x")
+    axes.set_ylabel("y")
+    axes.set_zlabel("z")
+    mappable = cm.ScalarMappable(norm=norm, cmap=cm.viridis)
+    figure.colorbar(mappable, ax=axes, shrink=0.6, pad=0.1, label=unit)

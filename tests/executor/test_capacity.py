@@ -1,0 +1,103 @@
+"""Force-distribution analysis: closed-form capacities of the cube grasp, consistency with the QP.
+
+Cube of half-side a, fingers 1 and 2 antipodal on the x faces, the thumb on
+the −y face, f_min = 0. An extra vertical force s along ∓z is carried by the
+fingers' friction only: the thumb's z-friction is zero by the x-torque
+balance, and each finger carries at most μ f_max along z (z is a vertex
+direction of the inscribed 8-sided pyramid in both fingers' frames, so the
+pyramid reaches the round cone there). Hence
+
+    capacity(−z) = 2 μ f_max − m g,     capacity(+z) = 2 μ f_max + m g.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from executor.capacity import fibonacci_sphere, grasp_capacity, limit_scale
+from executor.capacity_plot import plot_capacity
+from executor.force_problem import ForceProblem
+from executor.forces import solve_forces
+from fcgrasp.errors import InputError
+
+A = 0.05
+CUBE_POINTS = np.array([[-A, 0.0, 0.0], [A, 0.0, 0.0], [0.0, -A, 0.0]])
+CUBE_NORMALS = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def cube_problem(**changes) -> ForceProblem:
+    options = {"mu": 0.5, "mass": 0.2, "f_min": 0.0, "f_max": 20.0, **changes}
+    return ForceProblem(CUBE_POINTS, CUBE_NORMALS, center_of_mass=np.zeros(3), **options)
+
+
+def test_vertical_capacity_matches_the_closed_form():
+    problem = cube_problem()
+    result = grasp_capacity(problem, np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]))
+    weight = 0.2 * 9.81
+    # The LP's pyramid is shrunk by 1e-6 (MARGIN_FLOOR): hence the tolerance.
+    assert result.force[0] == pytest.approx(2 * 0.5 * 20.0 - weight, rel=1e-5)
+    assert result.force[1] == pytest.approx(2 * 0.5 * 20.0 + weight, rel=1e-5)
+    assert result.holds_load
+
+
+def test_limit_scale_is_the_needed_normal_force_over_f_max():
+    # Holding the weight alone needs N = m g / (2 μ) at each finger (vertex direction).
+    problem = cube_problem()
+    assert limit_scale(problem) * 20.0 == pytest.approx(0.2 * 9.81 / (2 * 0.5), rel=1e-5)
+
+
+def test_capacity_is_where_the_qp_stops_finding_forces():
+    problem = cube_problem(f_min=0.5, margin=0.0)
+    result = grasp_capacity(problem, 12)
+    assert result.holds_load and np.all(result.force > 0) and np.all(result.torque > 0)
+    for d, force, torque in zip(result.directions, result.force, result.torque, strict=True):
+        for wrench in (
+            np.concatenate([d * force, np.zeros(3)]),
+            np.concatenate([0 * d, d * torque]),
+        ):
+            inside = solve_forces(problem.replace(external_wrench=0.99 * wrench))
+            outside = solve_forces(problem.replace(external_wrench=1.01 * wrench))
+            assert inside.ok and outside.status == "infeasible"
+
+
+def test_minimum_and_json_name_the_weakest_direction():
+    result = grasp_capacity(cube_problem(), 16)
+    document = result.as_dict()
+    weakest = int(np.argmin(result.force))
+    assert document["min_force"] == pytest.approx(result.force.min())
+    np.testing.assert_allclose(document["min_force_direction"], result.directions[weakest])
+    assert len(document["force"]) == len(document["torque"]) == 16
+
+
+def test_capacity_is_zero_when_the_load_cannot_be_held():
+    result = grasp_capacity(cube_problem(f_max=1.0), 8)
+    assert not result.holds_load and result.limit_scale > 1.0
+    assert np.all(result.force == 0) and np.all(result.torque == 0)
+
+
+def test_unlimited_fingers_resist_any_force_of_a_force_closure_grasp():
+    result = grasp_capacity(cube_problem(f_max=np.inf), 6)
+    assert np.all(np.isinf(result.force))
+    assert result.as_dict()["min_force"] is None
+
+
+def test_fibonacci_directions_are_unit_deterministic_and_spread():
+    directions = fibonacci_sphere(64)
+    np.testing.assert_allclose(np.linalg.norm(directions, axis=1), 1.0)
+    np.testing.assert_array_equal(directions, fibonacci_sphere(64))
+    distances = np.linalg.norm(directions[:, None] - directions[None], axis=2)
+    np.fill_diagonal(distances, np.inf)
+    assert distances.min() > 0.3  # no two directions crowd together
+    assert np.abs(directions.mean(axis=0)).max() < 0.05  # balanced over the sphere
+
+
+def test_plot_writes_a_png(tmp_path):
+    path = plot_capacity(grasp_capacity(cube_problem(), 12), tmp_path / "capacity.png")
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
+
+
+def test_plot_refuses_a_grasp_that_drops_its_load(tmp_path):
+    with pytest.raises(InputError):
+        plot_capacity(grasp_capacity(cube_problem(f_max=1.0), 8), tmp_path / "x.png")
