@@ -86,8 +86,11 @@ def polyhedron_from_arrays(
     if triangles.min() < 0 or triangles.max() >= len(vertices):
         raise MeshError(f"{source}: a triangle refers to a vertex that does not exist")
 
-    mesh = trimesh.Trimesh(vertices, triangles, process=False, validate=False)
     size = float(np.ptp(vertices, axis=0).max())
+    if size == 0:
+        raise MeshError(f"{source}: all vertices coincide (the mesh has zero size)")
+
+    mesh = trimesh.Trimesh(vertices, triangles, process=False, validate=False)
     before = len(mesh.vertices)
     mesh.merge_vertices(digits_vertex=MERGE_DIGITS - int(np.floor(np.log10(max(size, 1e-300)))))
     if report_duplicates and len(mesh.vertices) < before:
@@ -149,7 +152,8 @@ def _orient(mesh: trimesh.Trimesh, source: str) -> None:
         warnings.warn(
             f"{source}: fixed inconsistent triangle winding", FcgraspWarning, stacklevel=3
         )
-    volume = float(mesh.volume)
+    with np.errstate(divide="ignore", invalid="ignore"):  # trimesh divides by a zero volume
+        volume = float(mesh.volume)
     size = float(np.ptp(mesh.vertices, axis=0).max())
     if abs(volume) <= 1e-9 * size**3:
         raise MeshError(f"{source}: the mesh has zero volume")
