@@ -18,7 +18,7 @@ import warnings
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning
 
-COMMANDS = ("faces", "check")
+COMMANDS = ("faces", "check", "forces")
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
 

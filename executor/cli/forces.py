@@ -1,0 +1,155 @@
+"""``fcgrasp forces PLAN.json --mass KG``: fingertip forces that hold the planned grasp.
+
+Reads a plan (``fcgrasp plan --json``): μ and the centre of mass from it, the
+contacts of its "grasp". Solves the force QP (least squeeze with a friction
+margin, docs/forces.md) in the plan's object frame, gravity along −z unless
+given. ``--capacity`` adds the force-distribution analysis, ``--plot`` writes
+its picture. Exit 0 with forces, 1 when none exist (or the plan has no grasp),
+2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from executor.cli.common import read_json
+from executor.cli.output import format_table, print_json
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "forces", help="fingertip forces for a planned grasp (QP)", description=__doc__
+    )
+    parser.add_argument("plan", type=Path, help="plan JSON (fcgrasp plan --json)")
+    parser.add_argument("--mass", type=float, required=True, metavar="KG", help="object mass")
+    parser.add_argument(
+        "--wrench",
+        type=float,
+        nargs=6,
+        metavar=("FX", "FY", "FZ", "TX", "TY", "TZ"),
+        help="external wrench on the object (N, N*m about the centre of mass), besides gravity",
+    )
+    parser.add_argument(
+        "--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"), help="m/s^2 (0 0 -9.81)"
+    )
+    parser.add_argument("--f-max", type=float, default=None, metavar="N", help="max normal force")
+    parser.add_argument("--f-min", type=float, default=None, metavar="N", help="min normal force")
+    parser.add_argument(
+        "--margin", type=float, default=None, help="fraction of mu kept in reserve (0.2)"
+    )
+    parser.add_argument("--cone-sides", type=int, default=None, help="friction pyramid sides m")
+    parser.add_argument("--solver", default="osqp", help="qpsolvers solver name (osqp)")
+    parser.add_argument("--capacity", action="store_true", help="force-distribution analysis")
+    parser.add_argument("--directions", type=int, default=64, help="capacity directions (64)")
+    parser.add_argument("--plot", type=Path, metavar="FILE", help="write the capacity PNG")
+    parser.add_argument("--json", action="store_true", help="print JSON (schema 1)")
+    parser.set_defaults(run=run)
+
+
+def problem_from_plan(document: dict, source: Path, **overrides):
+    """The :class:`ForceProblem` of a plan's grasp, or None when the plan has no grasp."""
+    from executor.force_problem import ForceProblem
+    from fcgrasp.errors import InputError
+
+    if document.get("schema", 1) != 1:
+        raise InputError(f"{source}: unsupported plan schema {document.get('schema')!r}")
+    try:
+        mu = float(document["mu"])
+        com = document["object"]["center_of_mass"]
+        grasp = document["grasp"]
+        if grasp is None:
+            return None
+        contacts = sorted(grasp["contacts"], key=lambda contact: int(contact["finger"]))
+        fingers = tuple(int(contact["finger"]) for contact in contacts)
+        points = [contact["point"] for contact in contacts]
+        normals = [contact["normal"] for contact in contacts]
+    except KeyError as error:
+        raise InputError(f"{source}: missing key {error.args[0]!r}") from None
+    except (TypeError, ValueError) as error:
+        raise InputError(f"{source}: malformed value ({error})") from None
+    if sorted(fingers) != [1, 2, 3]:
+        raise InputError(f"{source}: the grasp needs fingers 1, 2 and 3, got {list(fingers)}")
+    options = {key: value for key, value in overrides.items() if value is not None}
+    return ForceProblem(points, normals, mu, com, fingers=fingers, **options)
+
+
+def run(args: argparse.Namespace) -> int:
+    from executor.capacity import grasp_capacity
+    from executor.forces import solve_forces
+
+    document = read_json(args.plan)
+    problem = problem_from_plan(
+        document,
+        args.plan,
+        mass=args.mass,
+        external_wrench=args.wrench,
+        gravity=args.gravity,
+        f_min=args.f_min,
+        f_max=args.f_max,
+        margin=args.margin,
+        cone_sides=args.cone_sides,
+    )
+    if problem is None:
+        return _no_grasp(args)
+    if args.directions < 4:
+        from fcgrasp.errors import InputError
+
+        raise InputError(f"--directions must be at least 4, got {args.directions}")
+    solution = solve_forces(problem, solver=args.solver)
+    capacity = None
+    if solution.ok and (args.capacity or args.plot):
+        capacity = grasp_capacity(problem, args.directions)
+        if args.plot:
+            from executor.capacity_plot import plot_capacity
+
+            plot_capacity(capacity, args.plot)
+    if args.json:
+        print_json({**solution.as_dict(), "capacity": capacity and capacity.as_dict()})
+    else:
+        _print_text(solution, capacity, args.plot)
+    return 0 if solution.ok else 1
+
+
+def _no_grasp(args: argparse.Namespace) -> int:
+    reason = "the plan has no grasp"
+    if args.json:
+        print_json({"status": "infeasible", "reason": reason, "fingers": [], "capacity": None})
+    else:
+        print(f"infeasible: {reason}")
+    return 1
+
+
+def _print_text(solution, capacity, plot: Path | None) -> None:
+    if not solution.ok:
+        print(f"{solution.status}: {solution.reason}")
+        return
+    print(
+        f"optimal ({solution.solver}: {solution.solver_status}, "
+        f"{solution.solve_time * 1e3:.3g} ms): friction margin {solution.margin_used:g} of mu "
+        f"= {solution.problem.mu:g} kept (asked {solution.margin_target:g}), "
+        f"equilibrium residual {solution.residual:.2g}"
+    )
+    headers = ["finger", "force [N]", "f_n [N]", "|f_t| [N]", "margin [N]", "ratio"]
+    rows = [
+        [f.finger, _clean(f.force), f.f_normal, _clean(f.f_tangential), f.margin, f.margin_ratio]
+        for f in solution.fingers
+    ]
+    print(format_table(headers, rows))
+    if capacity is not None:
+        print()
+        print(format_table(["direction", "force [N]", "torque [N*m]"], capacity.rows()))
+        print(
+            f"capacity over {len(capacity.directions)} directions: "
+            f"min force {capacity.min_force:.4g} N, min torque {capacity.min_torque:.4g} N*m"
+        )
+    if plot is not None:
+        print(f"plot: {plot}")
+
+
+def _clean(value):
+    """Round solver dust (|x| < 1e-9 N) to zero for the text table."""
+    import numpy as np
+
+    cleaned = np.where(np.abs(value) < 1e-9, 0.0, value)
+    return cleaned if cleaned.ndim else float(cleaned)

@@ -1,0 +1,108 @@
+"""``fcgrasp forces``: plan files written by hand, exit codes, JSON and text output."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from executor.cli import main
+
+A = 0.05
+CONTACTS = [
+    {"finger": 2, "face": 1, "point": [A, 0, 0], "normal": [-1, 0, 0]},
+    {"finger": 1, "face": 0, "point": [-A, 0, 0], "normal": [1, 0, 0]},
+    {"finger": 3, "face": 2, "point": [0, -A, 0], "normal": [0, 1, 0]},
+]
+
+
+def write_plan(tmp_path, grasp="default", **changes):
+    document = {
+        "schema": 1,
+        "object": {"source": "cube.obj", "scale": 1.0, "center_of_mass": [0, 0, 0]},
+        "mu": 0.5,
+        "grasp": {"contacts": CONTACTS} if grasp == "default" else grasp,
+        "grasps": [],
+        **changes,
+    }
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(document))
+    return path
+
+
+def run_json(capsys, *argv):
+    code = main(["forces", *map(str, argv), "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_json_forces_of_the_cube_follow_the_closed_form(tmp_path, capsys):
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", 0.2)
+    assert code == 0 and document["schema"] == 1 and document["status"] == "optimal"
+    fingers = document["fingers"]
+    assert [f["finger"] for f in fingers] == [1, 2, 3]  # sorted by finger, not file order
+    weight, f_min, mu_s = 0.2 * 9.81, 0.5, 0.5 * 0.8
+    normal = (weight / 2 + f_min / 2 * np.tan(np.pi / 8)) / mu_s
+    np.testing.assert_allclose(fingers[0]["force"], [normal, -0.25, weight / 2], atol=1e-6)
+    np.testing.assert_allclose(fingers[2]["force"], [0, 0.5, 0], atol=1e-6)
+    assert document["residual"] < 1e-6 and document["capacity"] is None
+    assert document["gravity"] == [0, 0, -9.81] and document["external_wrench"] == [0] * 6
+
+
+def test_wrench_and_capacity_and_plot(tmp_path, capsys):
+    plot = tmp_path / "capacity.png"
+    code, document = run_json(
+        capsys,
+        write_plan(tmp_path),
+        "--mass", 0.2, "--wrench", 0.5, 0, 0, 0, 0, 0.01, "--capacity",
+        "--directions", 8, "--plot", plot, "--f-max", 15,
+    )  # fmt: skip
+    assert code == 0 and document["external_wrench"] == [0.5, 0, 0, 0, 0, 0.01]
+    forces = np.array([f["force"] for f in document["fingers"]])
+    np.testing.assert_allclose(forces.sum(axis=0), [-0.5, 0, 0.2 * 9.81], atol=1e-6)
+    capacity = document["capacity"]
+    assert len(capacity["force"]) == 8 and capacity["min_force"] > 0
+    assert plot.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
+    code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "1"])
+    out = capsys.readouterr().out
+    assert code == 1 and out.startswith("infeasible: f_max = 1 N is too low")
+
+
+def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
+    code, document = run_json(capsys, write_plan(tmp_path, grasp=None), "--mass", 1)
+    assert code == 1 and document["reason"] == "the plan has no grasp"
+
+
+def test_text_table_lists_the_fingers(tmp_path, capsys):
+    code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--solver", "daqp"])
+    out = capsys.readouterr().out
+    assert code == 0 and out.startswith("optimal (daqp")
+    assert out.count("\n") == 6  # summary, header, rule, three fingers
+
+
+@pytest.mark.parametrize(
+    ("plan_changes", "argv", "message"),
+    [
+        ({"mu": "lots"}, [], "malformed"),
+        ({"object": {}}, [], "missing key 'center_of_mass'"),
+        ({"schema": 2}, [], "unsupported plan schema"),
+        ({}, ["--f-min", "5", "--f-max", "2"], "f_max must be"),
+        ({}, ["--solver", "nope"], "not installed"),
+        ({}, ["--directions", "2", "--capacity"], "--directions"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, plan_changes, argv, message):
+    path = write_plan(tmp_path, **plan_changes)
+    code = main(["forces", str(path), "--mass", "0.2", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+
+
+def test_wrong_fingers_and_missing_file_are_exit_2(tmp_path, capsys):
+    grasp = {"contacts": [{**c, "finger": 1} for c in CONTACTS]}
+    assert main(["forces", str(write_plan(tmp_path, grasp=grasp)), "--mass", "1"]) == 2
+    assert main(["forces", str(tmp_path / "none.json"), "--mass", "1"]) == 2
+    assert "no such file" in capsys.readouterr().err
