@@ -18,7 +18,7 @@ import warnings
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning
 
-COMMANDS = ("faces", "check", "forces")
+COMMANDS = ("faces", "check", "plan", "forces")
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
 

@@ -22,7 +22,7 @@ def to_jsonable(value):
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, float):
-        return round(value, 12)
+        return round(value, 12) + 0.0  # no "-0.0" in the output
     return value
 
 

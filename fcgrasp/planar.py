@@ -1,0 +1,156 @@
+"""2-D regions of the auxiliary planes (shapely): bands, strips, sweeps, rays.
+
+The paper's regions are built from a few shapes: the *strip* swept by a
+region moving along a direction (both ways: "the region limited by the two
+straight lines" with that direction through the region's extreme vertices),
+the *sweep* of a region along a ray (READING-NOTES point 3: "projection with
+direction d"), convex hulls, and distances from a point to a boundary along
+a ray. Unbounded strips are clipped to a square of half-size ``radius``
+around ``center``, chosen much larger than the object, so every region is a
+bounded shapely geometry.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, MultiPoint, Point, Polygon
+from shapely.geometry.base import BaseGeometry
+
+
+def perpendicular(direction: np.ndarray) -> np.ndarray:
+    """The unit vector a quarter turn counter-clockwise from ``direction``."""
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    return np.array([-d[1], d[0]])
+
+
+def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: float = 0.0):
+    """A polygon from 2-D ring points, or the points' hull when it has no area (edge-on)."""
+    points = np.asarray(points, dtype=float)
+    polygon = Polygon(points, [np.asarray(h, dtype=float) for h in holes])
+    if polygon.area > tol:
+        return polygon if polygon.is_valid else shapely.make_valid(polygon)
+    return MultiPoint(points).convex_hull
+
+
+def coordinates(geometry: BaseGeometry) -> np.ndarray:
+    """All vertex coordinates of a geometry, as an (n, 2) array."""
+    return shapely.get_coordinates(geometry)
+
+
+def extent(geometry: BaseGeometry, axis: np.ndarray) -> tuple[float, float]:
+    """The interval of ``q · axis`` over the geometry."""
+    values = coordinates(geometry) @ np.asarray(axis, dtype=float)
+    return float(values.min()), float(values.max())
+
+
+def band(lo: float, hi: float, axis: np.ndarray, center: np.ndarray, radius: float) -> Polygon:
+    """The region lo <= q · axis <= hi (axis a unit vector), clipped around ``center``."""
+    axis = np.asarray(axis, dtype=float)
+    along = perpendicular(axis)
+    base = np.asarray(center, dtype=float) - (center @ axis) * axis
+    corners = [
+        base + lo * axis - radius * along,
+        base + hi * axis - radius * along,
+        base + hi * axis + radius * along,
+        base + lo * axis + radius * along,
+    ]
+    return Polygon(corners)
+
+
+def strip(geometry: BaseGeometry, direction: np.ndarray, center: np.ndarray, radius: float):
+    """The strip swept by ``geometry`` moving along ±``direction``; None when it has no width."""
+    axis = perpendicular(direction)
+    lo, hi = extent(geometry, axis)
+    return band(lo, hi, axis, center, radius) if hi > lo else None
+
+
+def common_interval(intervals: list[tuple[float, float]], tol: float) -> tuple[float, float] | None:
+    """The intersection of closed intervals, or None when shorter than ``tol``."""
+    lo = max(interval[0] for interval in intervals)
+    hi = min(interval[1] for interval in intervals)
+    return (lo, hi) if hi - lo > tol else None
+
+
+def half_plane(normal: np.ndarray, offset: float, center: np.ndarray, radius: float) -> Polygon:
+    """The region normal · q <= offset, clipped to a square around ``center``."""
+    normal = np.asarray(normal, dtype=float)
+    scale = float(np.linalg.norm(normal))
+    unit = normal / scale
+    distance = offset / scale
+    along = perpendicular(unit)
+    foot = np.asarray(center, dtype=float) + (distance - center @ unit) * unit
+    reach = radius + abs(distance - center @ unit)
+    return Polygon(
+        [
+            foot - reach * along,
+            foot + reach * along,
+            foot + reach * along - 2 * reach * unit,
+            foot - reach * along - 2 * reach * unit,
+        ]
+    )
+
+
+def sweep(geometry: BaseGeometry, direction: np.ndarray, length: float) -> BaseGeometry:
+    """The region swept by a convex geometry moved along the ray ``direction`` (unit)."""
+    shift = np.asarray(direction, dtype=float) * length
+    moved = shapely.affinity.translate(geometry, xoff=shift[0], yoff=shift[1])
+    return shapely.union(geometry, moved).convex_hull
+
+
+def convex_half_planes(region: Polygon) -> list[tuple[np.ndarray, float]]:
+    """The half-planes (w, h), w · q <= h, whose intersection is a convex polygon."""
+    ring = np.asarray(shapely.geometry.polygon.orient(region, 1.0).exterior.coords)[:-1]
+    planes = []
+    for start, end in zip(ring, np.roll(ring, -1, axis=0), strict=True):
+        edge = end - start
+        if np.linalg.norm(edge) == 0:
+            continue
+        outward = np.array([edge[1], -edge[0]])
+        planes.append((outward, float(outward @ start)))
+    return planes
+
+
+def line(point: np.ndarray, direction: np.ndarray, radius: float) -> LineString:
+    """The line through ``point`` with ``direction``, as a segment of half-length ``radius``."""
+    point = np.asarray(point, dtype=float)
+    d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    return LineString([point - radius * d, point + radius * d])
+
+
+def exit_distance(region: BaseGeometry, origin: np.ndarray, through: np.ndarray, radius: float):
+    """Distance from ``origin`` to the region's boundary along the ray towards ``through``.
+
+    For a convex region and an interior origin, that is where the ray leaves
+    the region (the paper's d_2 and d_4). None when the direction is undefined.
+    """
+    origin = np.asarray(origin, dtype=float)
+    direction = np.asarray(through, dtype=float) - origin
+    if np.linalg.norm(direction) == 0:
+        return None
+    direction /= np.linalg.norm(direction)
+    ray = LineString([origin, origin + radius * direction])
+    hits = coordinates(ray.intersection(region.boundary))
+    if len(hits) == 0:
+        return None
+    return float(np.min(np.linalg.norm(hits - origin, axis=1)))
+
+
+def centroid(geometry: BaseGeometry) -> np.ndarray:
+    """The centroid of a geometry as an array."""
+    return np.asarray(geometry.centroid.coords[0])
+
+
+def contains_point(region: BaseGeometry, point: np.ndarray, tol: float) -> bool:
+    """Is the point inside the region or within ``tol`` of it?"""
+    return region.distance(Point(point)) <= tol
+
+
+def region_inside(inner: BaseGeometry, outer: BaseGeometry, area_tol: float) -> bool:
+    """Is ``inner`` contained in ``outer``? (areas for regions, interiors for segments)."""
+    if inner.is_empty:
+        return False
+    if inner.area > area_tol:
+        return inner.difference(outer).area <= area_tol
+    return inner.within(outer)

@@ -1,0 +1,153 @@
+"""The whole method: select the face sets, rank them by Q, build and verify the grasps.
+
+:func:`plan` runs §3.1-§3.2 (:mod:`fcgrasp.selection`), §3.3 on every accepted
+set (:mod:`fcgrasp.grasp_plane`, :mod:`fcgrasp.quality`), then §4
+(:mod:`fcgrasp.contacts`) in the order of decreasing Q. Each grasp is checked
+by the independent force-closure test (:mod:`fcgrasp.closure`); one that fails
+it is never returned: the plan records why and goes on to the next set, until
+``top_k`` verified grasps are found or the sets run out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fcgrasp.closure import DEFAULT_CONE_EDGES, ClosureResult, check_force_closure
+from fcgrasp.contacts import ContactConstruction, construct_contacts
+from fcgrasp.errors import InputError
+from fcgrasp.grasp_plane import GraspPlane, GraspPlaneError, build_grasp_plane
+from fcgrasp.polyhedron import Polyhedron
+from fcgrasp.position import Tolerances
+from fcgrasp.quality import Quality, measure, quality_from_measures
+from fcgrasp.selection import FaceSet, object_size, select_face_sets
+
+DEFAULT_SECURITY_DISTANCE = 0.005
+"""Metres kept between a contact and its face's border (half a fingertip radius)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """A verified grasp: its face set, quality, contact points and closure verdict."""
+
+    face_set: FaceSet
+    quality: Quality
+    plane: GraspPlane
+    construction: ContactConstruction
+    closure: ClosureResult
+
+    @property
+    def points(self) -> np.ndarray:
+        return self.construction.points
+
+    @property
+    def normals(self) -> np.ndarray:
+        return np.array([face.normal for face in self.face_set.faces])
+
+
+@dataclass(frozen=True, eq=False)
+class RankedSet:
+    """An accepted set with its quality, or the §3.3 step that could not be built."""
+
+    face_set: FaceSet
+    quality: Quality | None
+    plane: GraspPlane | None
+    reason: str | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """The planner's answer: every §3.1 set with its verdict, the ranking and the grasps."""
+
+    polyhedron: Polyhedron
+    mu: float
+    face_sets: list[FaceSet]
+    ranking: list[RankedSet]
+    grasps: list[Grasp]
+    failures: list[tuple[tuple[int, int, int], str]] = field(default_factory=list)
+
+    @property
+    def reason(self) -> str | None:
+        """Why there is no grasp, or None when there is one."""
+        if self.grasps:
+            return None
+        if not self.face_sets:
+            return f"no set of faces allows a force-closure grasp with mu = {self.mu:.2f}"
+        if not self.ranking:
+            return f"no set of faces passes the position selection (§3.2) with mu = {self.mu:.2f}"
+        return (
+            f"no accepted set gave a verified force-closure grasp with mu = {self.mu:.2f} "
+            f"({len(self.failures)} tried)"
+        )
+
+
+def plan(
+    polyhedron: Polyhedron,
+    mu: float,
+    top_k: int = 1,
+    security_distance: float = DEFAULT_SECURITY_DISTANCE,
+    cone_edges: int = DEFAULT_CONE_EDGES,
+) -> Plan:
+    """Plan up to ``top_k`` verified grasps on different face sets, best Q first."""
+    if not (isinstance(top_k, int) and top_k >= 1):
+        raise InputError(f"top_k must be a positive integer, got {top_k}")
+    if not (np.isfinite(security_distance) and security_distance >= 0):
+        raise InputError(f"security distance must be >= 0 metres, got {security_distance}")
+    face_sets = select_face_sets(polyhedron, mu)
+    tol = Tolerances.for_size(object_size(polyhedron))
+    ranking = rank(face_sets, polyhedron, security_distance, tol)
+    grasps, failures = [], []
+    for ranked in ranking:
+        if len(grasps) == top_k:
+            break
+        if ranked.quality is None:
+            continue
+        outcome = _verified_grasp(ranked, polyhedron, mu, cone_edges, tol)
+        if isinstance(outcome, Grasp):
+            grasps.append(outcome)
+        else:
+            failures.append((ranked.face_set.ids, outcome))
+    return Plan(polyhedron, mu, face_sets, ranking, grasps, failures)
+
+
+def rank(
+    face_sets: list[FaceSet], polyhedron: Polyhedron, security_distance: float, tol: Tolerances
+) -> list[RankedSet]:
+    """§3.3 for the accepted sets, best Q first (ties by face ids); unbuildable sets last."""
+    ranked = []
+    for face_set in face_sets:
+        if not face_set.accepted:
+            continue
+        try:
+            plane = build_grasp_plane(face_set, polyhedron, security_distance, tol)
+        except GraspPlaneError as error:
+            ranked.append(RankedSet(face_set, None, None, str(error)))
+            continue
+        quality = quality_from_measures(measure(face_set, plane, polyhedron, tol), face_set.kind)
+        ranked.append(RankedSet(face_set, quality, plane))
+    return sorted(
+        ranked,
+        key=lambda r: (r.quality is None, -(r.quality.total if r.quality else 0), r.face_set.ids),
+    )
+
+
+def _verified_grasp(ranked: RankedSet, polyhedron, mu, cone_edges, tol) -> Grasp | str:
+    """§4 contacts for one ranked set and the closure test; the failure reason otherwise."""
+    face_set = ranked.face_set
+    try:
+        construction = construct_contacts(ranked.plane, face_set.kind, tol)
+    except GraspPlaneError as error:
+        return str(error)
+    normals = np.array([face.normal for face in face_set.faces])
+    closure = check_force_closure(
+        construction.points,
+        normals,
+        mu,
+        polyhedron.center_of_mass,
+        polyhedron.torque_scale,
+        cone_edges,
+    )
+    if not closure.force_closure:
+        return f"closure test: not force-closure (epsilon = {closure.epsilon:.3g})"
+    return Grasp(face_set, ranked.quality, ranked.plane, construction, closure)

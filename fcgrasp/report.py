@@ -1,0 +1,68 @@
+"""The plan as a JSON-ready document (schema 1, docs/formats.md)."""
+
+from __future__ import annotations
+
+from fcgrasp.planner import Grasp, Plan
+
+
+def plan_document(result: Plan, scale: float = 1.0) -> dict:
+    """The ``fcgrasp plan --json`` document, without the schema field."""
+    polyhedron = result.polyhedron
+    quality_of = {r.face_set.ids: r for r in result.ranking}
+    face_sets = []
+    for face_set in result.face_sets:
+        ranked = quality_of.get(face_set.ids)
+        stage = face_set.stage
+        if ranked is not None and ranked.reason is not None:
+            stage = ranked.reason
+        face_sets.append(
+            {
+                "faces": list(face_set.ids),
+                "thumb": face_set.ids[2],
+                "type": face_set.kind,
+                "stage": stage,
+                "quality": ranked.quality.as_dict() if ranked and ranked.quality else None,
+            }
+        )
+    grasps = [grasp_document(grasp) for grasp in result.grasps]
+    document = {
+        "object": {
+            "source": polyhedron.source,
+            "scale": scale,
+            "center_of_mass": polyhedron.center_of_mass,
+            "support_faces": list(polyhedron.support_faces),
+            "faces": [
+                {"id": f.id, "normal": f.normal, "centroid": f.centroid, "area": f.area}
+                for f in polyhedron.faces
+            ],
+        },
+        "mu": result.mu,
+        "face_sets": face_sets,
+        "grasp": grasps[0] if grasps else None,
+        "grasps": grasps,
+        "reason": result.reason,
+        "rejected_grasps": [
+            {"faces": list(ids), "reason": reason} for ids, reason in result.failures
+        ],
+    }
+    return document
+
+
+def grasp_document(grasp: Grasp) -> dict:
+    """One grasp: faces, type, Q, the three contacts and the closure verdict."""
+    face_set = grasp.face_set
+    contacts = [
+        {"finger": finger, "face": face.id, "point": point, "normal": face.normal}
+        for finger, (face, point) in enumerate(
+            zip(face_set.faces, grasp.points, strict=True), start=1
+        )
+    ]
+    return {
+        "faces": list(face_set.ids),
+        "thumb": face_set.ids[2],
+        "type": face_set.kind,
+        "Q": grasp.quality.total,
+        "quality": grasp.quality.as_dict(),
+        "contacts": contacts,
+        **grasp.closure.as_dict(),
+    }

@@ -1,0 +1,87 @@
+"""§3.1 + §3.2: the sets of three faces whose orientations and positions allow a grasp.
+
+:func:`select_face_sets` runs the vectorised orientation test over every
+triple of contactable faces, then, for each survivor, the exclusion of nested
+finger projections (§3.1) and the position test of its type (§3.2). Every set
+that passed the orientation test is returned with the step that rejected it,
+or ``"accepted"``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fcgrasp import orientation, position
+from fcgrasp.errors import InputError
+from fcgrasp.polyhedron import Face, Polyhedron
+
+HALF_SPACE_TOLERANCE = 1e-7
+"""A face is in front of a plane when a vertex is this far inside (relative to size)."""
+
+
+@dataclass(frozen=True, eq=False)
+class FaceSet:
+    """A set of three faces: fingers 1 and 2, the thumb (A3), its type and verdict."""
+
+    faces: tuple[Face, Face, Face]
+    kind: str
+    phi: float
+    position: position.PositionResult | None
+    stage: str
+
+    @property
+    def ids(self) -> tuple[int, int, int]:
+        """Face ids of finger 1, finger 2 and the thumb."""
+        return tuple(face.id for face in self.faces)
+
+    @property
+    def accepted(self) -> bool:
+        return self.stage == "accepted"
+
+
+def object_size(polyhedron: Polyhedron) -> float:
+    """The largest extent of the bounding box (metres): the scale of every tolerance."""
+    return float(np.ptp(polyhedron.vertices, axis=0).max())
+
+
+def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
+    """Every set that passes §3.1, each with its §3.2 verdict, in a deterministic order.
+
+    The order is that of the thumb's and fingers' face ids (thumb first), so
+    it does not depend on how the vectorised pass chunks the triples.
+    """
+    if not (np.isfinite(mu) and mu > 0):
+        raise InputError(f"mu must be a positive number, got {mu}")
+    faces = polyhedron.contactable_faces
+    size = object_size(polyhedron)
+    tol = position.Tolerances.for_size(size)
+    front = orientation.in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
+    chosen = orientation.select_by_orientation(faces, mu, front)
+    order = np.lexsort((chosen.finger2, chosen.finger1, chosen.thumb))
+    sets = []
+    for index in order:
+        trio = (
+            faces[chosen.finger1[index]],
+            faces[chosen.finger2[index]],
+            faces[chosen.thumb[index]],
+        )
+        kind = orientation.TYPE_NAMES[chosen.kind[index]]
+        sets.append(_position_stage(trio, kind, float(chosen.phi[index]), polyhedron, tol))
+    return sets
+
+
+def _position_stage(trio, kind: str, phi: float, polyhedron: Polyhedron, tol) -> FaceSet:
+    """The containment exclusion of §3.1, then §3.2 for the set's type."""
+    if kind != "double-opposite-parallel":
+        nested = position.fingers_nested(trio, tol)
+        if nested is not None:
+            return FaceSet(trio, kind, phi, None, nested)
+    procedure = {
+        "non-parallel": position.non_parallel,
+        "double-opposite-parallel": position.double_opposite_parallel,
+        "simple-opposite-parallel": position.simple_opposite_parallel,
+    }[kind]
+    result = procedure(trio, polyhedron.center_of_mass, tol)
+    return FaceSet(trio, kind, phi, result, result.stage)
