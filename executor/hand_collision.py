@@ -1,0 +1,200 @@
+"""Collision checks of the hand against the object, the table and itself.
+
+The hand's collision shapes are the URDF's primitives (palm box, phalanx
+cylinders, fingertip spheres) placed by Pinocchio; distances come from coal
+(Pinocchio's collision library) against the object's triangle mesh. A triangle
+mesh is a surface, so a shape wholly inside the object would be at a positive
+distance from it: a winding-number test of the shape's centre catches that case.
+
+Rules (stated in docs/hand.md):
+
+- palm and phalanges: at least :data:`OBJECT_MARGIN` from the object and
+  :data:`TABLE_MARGIN` above the table plane z = 0;
+- fingertip spheres touch their contacts, so they may touch the object but
+  penetrate it at most :data:`TIP_PENETRATION`, and may not go below the table;
+- shapes of different digits may not overlap (self-collision).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from executor.hand import DIGITS, Hand
+
+OBJECT_MARGIN = 0.001
+TABLE_MARGIN = 0.001
+TIP_PENETRATION = 0.0005
+SELF_MARGIN = 0.0
+
+
+@dataclass(frozen=True)
+class Collision:
+    """One violated clearance: ``body`` against ``other`` ("object", "table" or a body)."""
+
+    body: str
+    other: str
+    distance: float
+
+    def as_dict(self) -> dict:
+        return {"body": self.body, "other": self.other, "distance_mm": self.distance * 1e3}
+
+    def __str__(self) -> str:
+        return f"{self.body} vs {self.other} ({self.distance * 1e3:.2f} mm)"
+
+
+@dataclass(eq=False)
+class Scene:
+    """The object's world-frame mesh (for coal and the inside test) above the table z = 0."""
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    bvh: coal.BVHModelOBBRSS
+
+    @classmethod
+    def from_mesh(cls, vertices: np.ndarray, triangles: np.ndarray) -> Scene:
+        vertices = np.ascontiguousarray(vertices, dtype=float)
+        triangles = np.ascontiguousarray(triangles, dtype=np.int32)
+        bvh = coal.BVHModelOBBRSS()
+        bvh.beginModel(len(triangles), len(vertices))
+        bvh.addVertices(vertices)
+        bvh.addTriangles(triangles)
+        bvh.endModel()
+        return cls(vertices, triangles, bvh)
+
+    def contains(self, points: np.ndarray) -> np.ndarray:
+        """Inside test by the generalised winding number (exact for closed meshes)."""
+        corners = self.vertices[self.triangles]  # (m, 3, 3)
+        rel = corners[None, :, :, :] - np.asarray(points, dtype=float)[:, None, None, :]
+        a, b, c = rel[:, :, 0], rel[:, :, 1], rel[:, :, 2]
+        la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
+        numerator = np.einsum("pti,pti->pt", a, np.cross(b, c))
+        denominator = (
+            la * lb * lc
+            + np.einsum("pti,pti->pt", a, b) * lc
+            + np.einsum("pti,pti->pt", b, c) * la
+            + np.einsum("pti,pti->pt", c, a) * lb
+        )
+        winding = np.arctan2(numerator, denominator).sum(axis=1) / (2 * np.pi)
+        return np.abs(winding) > 0.5
+
+
+_IDENTITY = coal.Transform3s()
+
+
+@dataclass(frozen=True)
+class ObjectDistance:
+    """Distance of one hand shape to the object, with the witness points (world)."""
+
+    geometry: int
+    distance: float
+    on_hand: np.ndarray
+    on_object: np.ndarray
+
+
+def shape_kind(hand: Hand, geometry: int) -> str:
+    """ "palm", "tip" or "phalanx" for a collision geometry index."""
+    name = hand.collision_model.geometryObjects[geometry].name
+    if name.startswith("palm"):
+        return "palm"
+    return "tip" if "_tip" in name else "phalanx"
+
+
+def body_name(hand: Hand, geometry: int) -> str:
+    """The link name of a collision geometry (URDF names get a ``_0`` suffix)."""
+    return hand.collision_model.geometryObjects[geometry].name.rsplit("_", 1)[0]
+
+
+def placements(hand: Hand, data: pin.Data) -> list[pin.SE3]:
+    """World placements of the collision geometries (data has frame placements)."""
+    out = []
+    for obj in hand.collision_model.geometryObjects:
+        out.append(data.oMi[obj.parentJoint] * obj.placement)
+    return out
+
+
+def object_distances(
+    hand: Hand, data: pin.Data, scene: Scene, geometries: list[int] | None = None
+) -> list[ObjectDistance]:
+    """Signed distances (negative: penetration) of hand shapes to the object's surface."""
+    objects = hand.collision_model.geometryObjects
+    poses = placements(hand, data)
+    indices = range(len(objects)) if geometries is None else geometries
+    request, result = coal.DistanceRequest(), coal.DistanceResult()
+    out = []
+    for k in indices:
+        result.clear()
+        distance = coal.distance(
+            objects[k].geometry, poses[k], scene.bvh, _IDENTITY, request, result
+        )
+        out.append(
+            ObjectDistance(
+                k,
+                float(distance),
+                np.array(result.getNearestPoint1()),
+                np.array(result.getNearestPoint2()),
+            )
+        )
+    return out
+
+
+def lowest_point(geometry, pose: pin.SE3) -> float:
+    """The lowest world z of a box, cylinder (axis z) or sphere at a pose."""
+    z = pose.translation[2]
+    if isinstance(geometry, coal.Sphere):
+        return z - geometry.radius
+    rz = pose.rotation[2]  # world z components of the shape's axes
+    if isinstance(geometry, coal.Box):
+        return z - float(np.abs(rz) @ geometry.halfSide)
+    if isinstance(geometry, coal.Cylinder):
+        axial = abs(rz[2]) * geometry.halfLength
+        radial = geometry.radius * np.sqrt(max(0.0, 1.0 - rz[2] ** 2))
+        return z - axial - radial
+    raise TypeError(f"unsupported collision shape {type(geometry).__name__}")
+
+
+def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Collision]:
+    """Every clearance rule of the module docstring that the hand violates."""
+    objects = hand.collision_model.geometryObjects
+    poses = placements(hand, data)
+    found: list[Collision] = []
+    for k, obj in enumerate(objects):
+        kind = shape_kind(hand, k)
+        margin = 0.0 if kind == "tip" else TABLE_MARGIN
+        low = lowest_point(obj.geometry, poses[k])
+        if low < margin - 1e-12:
+            found.append(Collision(body_name(hand, k), "table", low))
+    if scene is not None:
+        inside = scene.contains(np.array([pose.translation for pose in poses]))
+        for item in object_distances(hand, data, scene):
+            kind = shape_kind(hand, item.geometry)
+            allowed = -TIP_PENETRATION if kind == "tip" else OBJECT_MARGIN
+            distance = -abs(item.distance) if inside[item.geometry] else item.distance
+            if distance < allowed:
+                found.append(Collision(body_name(hand, item.geometry), "object", distance))
+    found.extend(_self_collisions(hand, poses))
+    return found
+
+
+def _self_collisions(hand: Hand, poses: list[pin.SE3]) -> list[Collision]:
+    objects = hand.collision_model.geometryObjects
+    by_digit = {
+        digit: [k for k, obj in enumerate(objects) if obj.name.startswith(digit + "_")]
+        for digit in DIGITS
+    }
+    request, result = coal.DistanceRequest(), coal.DistanceResult()
+    found = []
+    for first, second in combinations(DIGITS, 2):
+        for i in by_digit[first]:
+            for j in by_digit[second]:
+                result.clear()
+                d = coal.distance(
+                    objects[i].geometry, poses[i], objects[j].geometry, poses[j], request, result
+                )
+                if d < SELF_MARGIN:
+                    found.append(Collision(body_name(hand, i), body_name(hand, j), float(d)))
+    return found

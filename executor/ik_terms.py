@@ -1,0 +1,170 @@
+"""The hand's own pink terms: fingertip-pad alignment, pad cone, step bound, clearance.
+
+pink supplies frame and posture tasks and joint limits; these four add what a
+grasp needs. Notation: d_i is the pad direction of fingertip i (world), n_i the
+inward contact normal it should face, w its angular velocity, J_w the angular
+part of the fingertip frame's world-aligned Jacobian, so that dd_i/dt = w x d_i.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+from pink import Configuration
+from pink.limits import Limit
+from pink.tasks import Task
+
+from executor.hand import PAD_AXIS, Hand
+from executor.hand_collision import (
+    OBJECT_MARGIN,
+    TABLE_MARGIN,
+    Scene,
+    object_distances,
+    shape_kind,
+)
+from executor.kinematics import WORLD_ALIGNED, point_jacobian
+
+MAX_CORRECTION = 0.005
+"""At most this much (m, or cosine) of a violated inequality is corrected in one step."""
+INACTIVE = 1.0
+"""Bound of an inactive row (a zero row): the limits keep a fixed shape for the QP workspace."""
+
+
+def _pads_and_angular_jacobians(
+    configuration: Configuration, frame_ids: Sequence[int]
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    model, data = configuration.model, configuration.data
+    pads = np.array([data.oMf[i].rotation @ PAD_AXIS for i in frame_ids])
+    jacobians = [pin.getFrameJacobian(model, data, i, WORLD_ALIGNED)[3:] for i in frame_ids]
+    return pads, jacobians
+
+
+class PadTask(Task):
+    """Soft alignment of each pad with its contact normal: e = [d_i - n_i], J = [-[d_i]x J_w]."""
+
+    def __init__(self, frame_ids: Sequence[int], normals: np.ndarray, cost: float) -> None:
+        super().__init__(cost=cost)
+        self.frame_ids = tuple(frame_ids)
+        self.normals = np.asarray(normals, dtype=float).reshape(-1, 3)
+
+    def __repr__(self) -> str:
+        return f"PadTask(frames={self.frame_ids}, cost={self.cost})"
+
+    def compute_error(self, configuration: Configuration) -> np.ndarray:
+        pads, _ = _pads_and_angular_jacobians(configuration, self.frame_ids)
+        return (pads - self.normals).reshape(-1)
+
+    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
+        pads, jacobians = _pads_and_angular_jacobians(configuration, self.frame_ids)
+        return np.vstack([-pin.skew(d) @ j for d, j in zip(pads, jacobians, strict=True)])
+
+
+class PadLimit(Limit):
+    """Keep each pad within ``limit`` of its normal: d(d.n)/dt = (d x n) . w >= cos(limit) - d.n.
+
+    A fingertip outside its cone gets an inactive (zero) row (the :class:`PadTask`
+    brings it in); once inside, the row keeps it there.
+    """
+
+    def __init__(self, frame_ids: Sequence[int], normals: np.ndarray, limit: float) -> None:
+        self.frame_ids = tuple(frame_ids)
+        self.normals = np.asarray(normals, dtype=float).reshape(-1, 3)
+        self.cos_limit = float(np.cos(limit))
+
+    def compute_qp_inequalities(self, configuration: Configuration, dt: float):
+        pads, jacobians = _pads_and_angular_jacobians(configuration, self.frame_ids)
+        rows = np.zeros((len(self.frame_ids), configuration.model.nv))
+        bounds = np.full(len(self.frame_ids), INACTIVE)
+        for k, (d, n, j) in enumerate(zip(pads, self.normals, jacobians, strict=True)):
+            slack = float(d @ n) - self.cos_limit
+            if slack >= 0:
+                rows[k] = -np.cross(d, n) @ j
+                bounds[k] = slack
+        return rows, bounds
+
+
+class StepLimit(Limit):
+    """A trust region: |dq_k| <= bound_k, so that each linearisation stays valid."""
+
+    def __init__(self, bounds: np.ndarray) -> None:
+        self.bounds = np.asarray(bounds, dtype=float)
+        n = len(self.bounds)
+        self.G = np.vstack([np.eye(n), -np.eye(n)])
+        self.h = np.concatenate([self.bounds, self.bounds])
+
+    def compute_qp_inequalities(self, configuration: Configuration, dt: float):
+        return self.G, self.h
+
+
+class ClearanceLimit(Limit):
+    """Table and object clearance of the palm and phalanges, linearised each step.
+
+    Table: points p_k (palm corners, joint origins, fingertip centres) of radius
+    r_k stay above z = c_k, with c_k = r_k + TABLE_MARGIN (just r_k for the
+    fingertips, which may touch the table): -J_z dq <= z - c_k. Object: a shape
+    within ``activation`` of the object may not approach it below the margin
+    along the witness direction u: -u^T J_p dq <= d - margin (a velocity damper).
+    A violated row asks for at most :data:`MAX_CORRECTION` in one step.
+    """
+
+    def __init__(self, hand: Hand, scene: Scene | None, activation: float = 0.01) -> None:
+        self.hand = hand
+        self.scene = scene
+        self.activation = activation
+        self.table_points = _table_points(hand)
+        self.avoiding = [
+            k
+            for k in range(len(hand.collision_model.geometryObjects))
+            if shape_kind(hand, k) != "tip"
+        ]
+
+    def compute_qp_inequalities(self, configuration: Configuration, dt: float):
+        data = configuration.data
+        rows, bounds = [], []
+        for frame_id, offset, clearance in self.table_points:
+            point = data.oMf[frame_id].act(offset)
+            rows.append(-point_jacobian(self.hand, data, frame_id, point)[2])
+            bounds.append(point[2] - clearance)
+        if self.scene is not None:
+            objects = self.hand.collision_model.geometryObjects
+            for item in object_distances(self.hand, data, self.scene, self.avoiding):
+                direction = item.on_hand - item.on_object
+                norm = np.linalg.norm(direction)
+                if item.distance > self.activation or norm < 1e-9:
+                    rows.append(np.zeros(configuration.model.nv))
+                    bounds.append(INACTIVE)
+                    continue
+                direction /= norm if item.distance > 0 else -norm
+                frame_id = objects[item.geometry].parentFrame
+                jacobian = point_jacobian(self.hand, data, frame_id, item.on_hand)
+                rows.append(-direction @ jacobian)
+                bounds.append(item.distance - OBJECT_MARGIN)
+        return np.array(rows), np.maximum(np.array(bounds), -MAX_CORRECTION)
+
+
+def _table_points(hand: Hand) -> list[tuple[int, np.ndarray, float]]:
+    """(frame id, offset in the frame, clearance) of the points kept above the table."""
+    model = hand.model
+    points = []
+    palm = next(o for o in hand.collision_model.geometryObjects if o.name.startswith("palm"))
+    half = palm.geometry.halfSide
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            for sz in (-1, 1):
+                corner = palm.placement.act(half * np.array([sx, sy, sz]))
+                points.append((palm.parentFrame, corner, TABLE_MARGIN))
+    radius_at: dict[str, float] = {}
+    for obj in hand.collision_model.geometryObjects:
+        radius_at[obj.name.rsplit("_", 1)[0]] = (
+            float(obj.geometry.radius) if hasattr(obj.geometry, "radius") else 0.0
+        )
+    for digit in ("f1", "f2", "th"):
+        base, proximal, distal = (radius_at[f"{digit}_{s}"] for s in ("base", "proximal", "distal"))
+        for joint, radius in (("abd", base), ("prox", base), ("dist", max(proximal, distal))):
+            points.append(
+                (model.getFrameId(f"{digit}_{joint}"), np.zeros(3), radius + TABLE_MARGIN)
+            )
+        points.append((model.getFrameId(f"{digit}_tip"), np.zeros(3), hand.tip_radius))
+    return points

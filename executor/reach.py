@@ -1,0 +1,236 @@
+"""Reachability of planned grasps: can the hand put its fingertips on the contacts?
+
+A grasp is **reachable** when the IK (:mod:`executor.ik`) finds a wrist pose and
+finger joint values, inside the joint limits, such that
+
+1. every fingertip-sphere centre is within ``position_tolerance`` (0.5 mm) of
+   its target c_i = P_i - r n_i (the sphere touches P_i from outside);
+2. every pad direction is within ``pad_limit`` (60 deg) of its contact's inward
+   normal, so the contact lies on the pad side of the fingertip;
+3. nothing collides (:mod:`executor.hand_collision`): palm and phalanges clear
+   of the object and above the table z = 0 by 1 mm, fingertips not into the
+   object by more than 0.5 mm nor below the table, no two digits overlapping.
+
+Before any IK, a grasp whose thumb-to-finger (or finger-to-finger) target
+distance exceeds the hand's span is rejected with that reason.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from executor.hand import Hand
+from executor.hand_collision import Scene
+from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik
+from executor.kinematics import fingertips
+from fcgrasp.errors import InputError
+
+
+@dataclass(frozen=True)
+class PlannedGrasp:
+    """One grasp of a plan: contact points and inward normals (object frame), rows = fingers 1-3."""
+
+    index: int
+    points: np.ndarray
+    normals: np.ndarray
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What reach needs from a planner's JSON: the object's mesh and the ranked grasps."""
+
+    source: str
+    scale: float
+    grasps: tuple[PlannedGrasp, ...]
+
+
+@dataclass(frozen=True)
+class Report:
+    """The reachability of one grasp (world frame, SI units; degrees where named _deg)."""
+
+    grasp_index: int
+    reachable: bool
+    reason: str | None
+    q: np.ndarray | None = None
+    targets: Targets | None = None
+    tips: np.ndarray | None = None
+    errors: np.ndarray | None = None
+    pad_angles: np.ndarray | None = None
+    joint_margins: dict[str, float] = field(default_factory=dict)
+    collisions: tuple = ()
+    iterations: int = 0
+    seconds: float = 0.0
+    start: int | None = None
+
+
+def _contacts(grasp: dict, index: int) -> PlannedGrasp:
+    try:
+        by_finger = {int(c["finger"]): c for c in grasp["contacts"]}
+        rows = [by_finger[f] for f in (1, 2, 3)]
+        points = np.array([row["point"] for row in rows], dtype=float)
+        normals = np.array([row["normal"] for row in rows], dtype=float)
+    except KeyError as error:
+        raise InputError(f"grasp {index}: missing {error.args[0]!r} (fingers 1, 2, 3)") from None
+    except (TypeError, ValueError) as error:
+        raise InputError(f"grasp {index}: malformed contacts ({error})") from None
+    if points.shape != (3, 3) or normals.shape != (3, 3) or not np.all(np.isfinite(points)):
+        raise InputError(f"grasp {index}: expected three 3-D points and normals")
+    lengths = np.linalg.norm(normals, axis=1)
+    if not np.all(np.isfinite(lengths)) or np.any(lengths < 1e-9):
+        raise InputError(f"grasp {index}: a contact normal is zero or not finite")
+    return PlannedGrasp(index, points, normals / lengths[:, None])
+
+
+def parse_plan(document: dict, base: Path | None = None) -> Plan:
+    """The object and the grasps (in rank order) of a planner JSON document."""
+    if document.get("schema") != 1:
+        raise InputError(f"plan: expected schema 1, got {document.get('schema')!r}")
+    try:
+        source = str(document["object"]["source"])
+        scale = float(document["object"].get("scale", 1.0))
+    except (KeyError, TypeError, ValueError):
+        raise InputError("plan: missing or malformed object.source / object.scale") from None
+    grasps = document.get("grasps")
+    if grasps is None:
+        grasps = [] if document.get("grasp") is None else [document["grasp"]]
+    if not isinstance(grasps, list):
+        raise InputError("plan: 'grasps' must be a list")
+    if base is not None and not Path(source).is_absolute() and not Path(source).exists():
+        source = str(base / source)
+    return Plan(source, scale, tuple(_contacts(g, k) for k, g in enumerate(grasps)))
+
+
+def object_pose(values: list[float] | None, min_z: float) -> pin.SE3:
+    """World pose of the object: X Y Z ROLL PITCH YAW (m, rad), or on the table by default."""
+    if values is None:
+        return pin.SE3(np.eye(3), np.array([0.0, 0.0, -min_z]))
+    values = [float(v) for v in values]
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        raise InputError("object pose: expected six finite numbers X Y Z ROLL PITCH YAW")
+    return pin.SE3(pin.rpy.rpyToMatrix(*values[3:]), np.array(values[:3]))
+
+
+def hand_span(hand: Hand) -> float:
+    """An upper bound on the distance between two fingertip centres of different digits.
+
+    The distance between the two farthest digit bases plus twice the base-to-tip
+    length of a straight digit (triangle inequality).
+    """
+    model = hand.model
+    data = model.createData()
+    pin.forwardKinematics(model, data, hand.configuration(pin.SE3.Identity()))
+    pin.updateFramePlacements(model, data)
+    bases = np.array(
+        [data.oMf[model.getFrameId(f"{d}_abd")].translation for d in ("f1", "f2", "th")]
+    )
+    tips = fingertips(hand, hand.configuration(pin.SE3.Identity(), np.zeros(9))).centres
+    reach = float(np.linalg.norm(tips - bases, axis=1).max())
+    spread = max(np.linalg.norm(a - b) for a in bases for b in bases)
+    return float(spread + 2 * reach)
+
+
+def _margins(hand: Hand, q: np.ndarray) -> dict[str, float]:
+    values = np.asarray(q[7:])
+    margin = np.minimum(values - hand.lower, hand.upper - values)
+    return dict(zip(hand.joint_names, margin.tolist(), strict=True))
+
+
+def _reason(result: IKResult, options: IKOptions) -> str:
+    best = result.best
+    far = [
+        f"finger {i + 1} {e * 1e3:.1f} mm"
+        for i, e in enumerate(best.errors)
+        if e > options.position_tolerance
+    ]
+    if far:
+        return (
+            "out of reach: fingertip error "
+            + ", ".join(far)
+            + (f" > {options.position_tolerance * 1e3:g} mm")
+        )
+    bad = [
+        f"finger {i + 1} {math.degrees(a):.0f} deg"
+        for i, a in enumerate(best.pad_angles)
+        if a > options.pad_limit + 1e-9
+    ]
+    if bad:
+        return f"contact off the pad: {', '.join(bad)} > {math.degrees(options.pad_limit):g} deg"
+    return "collision: " + "; ".join(str(c) for c in best.collisions)
+
+
+def assess(
+    hand: Hand,
+    grasp: PlannedGrasp,
+    pose: pin.SE3,
+    scene: Scene | None,
+    options: IKOptions | None = None,
+) -> Report:
+    """Reachability of one grasp with the object at ``pose`` (see the module docstring)."""
+    options = IKOptions() if options is None else options
+    points = np.array([pose.act(p) for p in grasp.points])
+    normals = grasp.normals @ pose.rotation.T
+    targets = Targets.from_contacts(points, normals, hand.tip_radius)
+    span = hand_span(hand)
+    widest = max(
+        float(np.linalg.norm(targets.centres[i] - targets.centres[j]))
+        for i, j in ((0, 2), (1, 2), (0, 1))
+    )
+    if widest > span:
+        return Report(
+            grasp.index,
+            False,
+            f"wider than the hand's span: fingertip targets {widest * 1e3:.0f} mm apart "
+            f"> {span * 1e3:.0f} mm",
+            targets=targets,
+        )
+    result = solve_grasp_ik(hand, targets, scene, options)
+    best = result.best
+    reachable = best.feasible(options)
+    return Report(
+        grasp.index,
+        reachable,
+        None if reachable else _reason(result, options),
+        q=best.q,
+        targets=targets,
+        tips=fingertips(hand, best.q).centres,
+        errors=best.errors,
+        pad_angles=best.pad_angles,
+        joint_margins=_margins(hand, best.q),
+        collisions=best.collisions,
+        iterations=result.iterations,
+        seconds=result.seconds,
+        start=best.start,
+    )
+
+
+def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Scene]:
+    """The object's world pose and collision scene for a plan."""
+    from fcgrasp.loading import load_polyhedron
+
+    polyhedron = load_polyhedron(plan.source, scale=plan.scale)
+    vertices = np.asarray(polyhedron.vertices, dtype=float)
+    pose = object_pose(pose_values, float(vertices[:, 2].min()))
+    world = vertices @ pose.rotation.T + pose.translation
+    return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
+
+
+def reach_plan(
+    hand: Hand,
+    plan: Plan,
+    pose_values: list[float] | None = None,
+    options: IKOptions | None = None,
+) -> tuple[Report | None, list[Report]]:
+    """Try the grasps in rank order; the first reachable one (or None) and every report."""
+    pose, scene = scene_for(plan, pose_values)
+    tried = []
+    for grasp in plan.grasps:
+        report = assess(hand, grasp, pose, scene, options)
+        tried.append(report)
+        if report.reachable:
+            return report, tried
+    return None, tried
