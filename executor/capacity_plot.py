@@ -70,11 +70,13 @@ def _surface(figure, axes, directions, values, triangles, unit: str) -> None:
     mesh = Poly3DCollection(points[triangles], facecolors=colours, edgecolors="k", linewidths=0.2)
     mesh.set_alpha(0.6)
     axes.add_collection3d(mesh)
-    weakest = int(np.argmin(values))
-    tip = points[weakest]
-    axes.plot([0, tip[0]], [0, tip[1]], [0, tip[2]], color="red", linewidth=2)
-    axes.scatter(*tip, color="red", s=25)
     reach = max(top, 1e-9) * 1.05
+    weakest = int(np.argmin(values))
+    tip, out = points[weakest], directions[weakest] * reach
+    # The weakest direction pokes out of the surface: red from its point outwards.
+    axes.plot([tip[0], out[0]], [tip[1], out[1]], [tip[2], out[2]], color="red", linewidth=2)
+    axes.scatter(*tip, color="red", s=25)
+    axes.text(*out, " weakest", color="red", fontsize=8)
     for setter in (axes.set_xlim, axes.set_ylim, axes.set_zlim):
         setter(-reach, reach)
     axes.set_box_aspect((1, 1, 1))
