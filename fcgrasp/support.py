@@ -10,10 +10,14 @@ from __future__ import annotations
 import numpy as np
 from shapely.geometry import Point, Polygon
 
+from fcgrasp.faces import group_faces
 from fcgrasp.polyhedron import Face, Polyhedron
 
 TABLE_NORMAL_TOLERANCE = np.radians(0.5)
 """A support face's inward normal is within this angle of +z (radians)."""
+
+HULL_COPLANAR_TOLERANCE = np.radians(0.01)
+"""Adjacent convex-hull triangles within this angle form one resting facet (radians)."""
 
 
 def table_support_faces(faces: tuple[Face, ...], vertices: np.ndarray) -> tuple[int, ...]:
@@ -39,9 +43,13 @@ def stable_resting_rotation(polyhedron: Polyhedron) -> np.ndarray:
     """
     hull = polyhedron.convex_hull
     com = polyhedron.center_of_mass
+    # Planar facets of the hull, single triangles included (trimesh's ``facets`` omits them).
+    labels = group_faces(hull, HULL_COPLANAR_TOLERANCE)
+    outward = np.zeros((int(labels.max()) + 1, 3))
+    np.add.at(outward, labels, hull.face_normals * hull.area_faces[:, None])
     best_key, best_rotation = None, None
-    for facet_index, normal in enumerate(hull.facets_normal):
-        triangles = hull.faces[hull.facets[facet_index]]
+    for facet_index, normal in enumerate(outward):
+        triangles = hull.faces[labels == facet_index]
         rotation = _rotation_taking(normal, np.array([0.0, 0.0, -1.0]))
         points = hull.vertices[np.unique(triangles)] @ rotation.T
         outline = Polygon(points[:, :2]).convex_hull
