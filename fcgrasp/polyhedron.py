@@ -8,6 +8,7 @@ c_m, and which faces rest on the table (support faces, not contactable).
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -104,6 +105,9 @@ class Polyhedron:
 
     def with_support_faces(self, face_ids: tuple[int, ...] | list[int]) -> Polyhedron:
         """A copy whose support faces are ``face_ids`` (validated)."""
+        for value in face_ids:
+            if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+                raise InputError(f"support face ids must be integers, got {value!r}")
         ids = tuple(sorted({int(i) for i in face_ids}))
         unknown = [i for i in ids if not 0 <= i < len(self.faces)]
         if unknown:
