@@ -38,15 +38,16 @@ def run(args: argparse.Namespace) -> int:
         points = np.array([c["point"] for c in contacts], dtype=float)
         normals = np.array([c["normal"] for c in contacts], dtype=float)
         scale = document.get("torque_scale")
+        scale = None if scale is None else float(scale)
     except KeyError as error:
         raise InputError(f"{args.grasp}: missing key {error.args[0]!r}") from None
     except (TypeError, ValueError) as error:
         raise InputError(f"{args.grasp}: malformed value ({error})") from None
     if scale is None:
-        scale = (
-            float(np.linalg.norm(points.reshape(-1, 3) - com, axis=1).max()) if points.size else 1.0
-        )
-    result = check_force_closure(points, normals, mu, com, float(scale), args.cone_edges)
+        # Malformed shapes get the default 1.0 here; check_force_closure then rejects them.
+        well_formed = points.ndim == 2 and points.shape[1:] == (3,) and com.shape == (3,)
+        scale = float(np.linalg.norm(points - com, axis=1).max()) if well_formed else 1.0
+    result = check_force_closure(points, normals, mu, com, scale, args.cone_edges)
     if args.json:
         print_json(result.as_dict())
     else:
