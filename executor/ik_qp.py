@@ -81,7 +81,7 @@ class StepQP:
             self._solver.setup(p_matrix, c, a_matrix, self._lower, h, **SETTINGS)
         else:
             self._solver.update(q=c, u=h, Px=p_data, Ax=a_data)
-        result = self._solver.solve()
+        result = self._solver.solve(raise_error=False)
         status = str(result.info.status)
         if not status.startswith("solved") or result.x is None:
             raise StepQPError(f"OSQP: {status}")

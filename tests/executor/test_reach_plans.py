@@ -92,3 +92,12 @@ def write_plan(directory: Path, name: str, document: dict) -> Path:
     path = Path(directory) / name
     path.write_text(json.dumps(document))
     return path
+
+
+def test_hand_made_plans_label_fingers_with_the_palm_above_the_table():
+    """The convention the helper promises: (c2 - c1) x (c3 - c1) points up (radius 10 mm)."""
+    for grasps in GRASPS.values():
+        for points, normals in grasps:
+            n = np.asarray(normals, dtype=float)
+            c = np.asarray(points) - 0.01 * n / np.linalg.norm(n, axis=1, keepdims=True)
+            assert np.cross(c[1] - c[0], c[2] - c[0])[2] > 0

@@ -1,0 +1,113 @@
+"""``fcgrasp reach`` and executor.reach: reachable grasps on the shipped objects, reasons, input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from test_reach_plans import GRASPS, OBJECTS, plan_document, write_plan
+
+from executor.cli import main
+
+
+def _reach(capsys, path, *extra) -> tuple[int, dict]:
+    code = main(["reach", str(path), "--json", *extra])
+    return code, json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("name", sorted(GRASPS))
+def test_shipped_objects_have_a_reachable_grasp_on_target_without_collision(tmp_path, capsys, name):
+    path = write_plan(tmp_path, "plan.json", plan_document(OBJECTS / name, GRASPS[name]))
+    code, doc = _reach(capsys, path)
+    assert code == 0 and doc["schema"] == 1 and doc["reachable"] and doc["reason"] is None
+    assert doc["grasp_index"] == 0 and doc["collisions"] == []
+    assert [f["finger"] for f in doc["fingers"]] == [1, 2, 3]
+    for finger in doc["fingers"]:
+        assert finger["error_mm"] < 0.5 and finger["pad_angle_deg"] < 60.0
+        gap = np.linalg.norm(np.subtract(finger["tip"], finger["target"])) * 1e3
+        assert gap == pytest.approx(finger["error_mm"], abs=1e-6)
+    assert set(doc["joints"]) == {
+        f"{d}_{j}" for d in ("f1", "f2", "th") for j in ("abd", "prox", "dist")
+    }
+    assert len(doc["wrist_pose"]["xyz"]) == 3
+    assert np.linalg.norm(doc["wrist_pose"]["quat_xyzw"]) == pytest.approx(1.0)
+    # The palm is above the object (wrist higher than every target).
+    assert doc["wrist_pose"]["xyz"][2] > max(f["target"][2] for f in doc["fingers"])
+
+
+def test_targets_are_sphere_centres_off_the_contacts_in_the_world(tmp_path, capsys):
+    points, normals = GRASPS["cube.stl"][0]
+    path = write_plan(
+        tmp_path, "plan.json", plan_document(OBJECTS / "cube.stl", [(points, normals)])
+    )
+    pose = [0.1, -0.05, 0.0, 0.0, 0.0, 0.6]
+    code, doc = _reach(capsys, path, "--object-pose", *map(str, pose))
+    assert code == 0
+    c, s = np.cos(0.6), np.sin(0.6)
+    rotation = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    for finger, p, n in zip(doc["fingers"], points, normals, strict=True):
+        expected = rotation @ (np.asarray(p) - 0.01 * np.asarray(n)) + pose[:3]
+        np.testing.assert_allclose(finger["target"], expected, atol=1e-12)
+
+
+def test_grasp_wider_than_the_hand_is_unreachable_with_that_reason(tmp_path, capsys):
+    # box.obj scaled 4x: 40 x 24 x 16 cm; grasp across its 40 cm length.
+    points = [[0.2, -0.03, 0.08], [0.2, 0.03, 0.08], [-0.2, 0.0, 0.08]]
+    normals = [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]]
+    document = plan_document(OBJECTS / "box.obj", [(points, normals)], scale=4.0)
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 1 and not doc["reachable"] and doc["grasp_index"] is None
+    assert "span" in doc["tried"][0]["reason"] and "none of the 1" in doc["reason"]
+
+
+def test_grasps_are_tried_in_rank_order_and_the_first_reachable_is_reported(tmp_path, capsys):
+    too_wide = (
+        [[0.3, -0.03, 0.02], [0.3, 0.03, 0.02], [-0.3, 0.0, 0.02]],
+        [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]],
+    )
+    document = plan_document(OBJECTS / "cube.stl", [too_wide, GRASPS["cube.stl"][0]])
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 0 and doc["grasp_index"] == 1
+    assert [t["reachable"] for t in doc["tried"]] == [False, True]
+
+
+def test_without_grasps_list_the_single_grasp_is_used(tmp_path, capsys):
+    document = plan_document(OBJECTS / "cube.stl", GRASPS["cube.stl"][:1])
+    del document["grasps"]
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 0 and doc["grasp_index"] == 0
+
+
+def test_fingers_too_close_together_collide_and_are_unreachable(tmp_path, capsys):
+    # Two 20 mm fingertips 12 mm apart on the same face must overlap.
+    points = [[0.025, -0.006, 0.03], [0.025, 0.006, 0.03], [-0.025, 0.0, 0.03]]
+    normals = [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]]
+    document = plan_document(OBJECTS / "cube.stl", [(points, normals)])
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 1 and "f1_tip vs f2_tip" in doc["tried"][0]["reason"]
+
+
+@pytest.mark.parametrize(
+    "mutate, message",
+    [
+        (lambda d: d["grasps"][0]["contacts"].pop(), "missing 3"),
+        (lambda d: d.update(schema=7), "schema"),
+        (lambda d: d["grasps"][0]["contacts"][0].update(normal=[0, 0, 0]), "normal"),
+    ],
+)
+def test_bad_plans_are_one_line_errors_with_exit_2(tmp_path, capsys, mutate, message):
+    document = plan_document(OBJECTS / "cube.stl", GRASPS["cube.stl"][:1])
+    mutate(document)
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_bad_object_pose_is_a_usage_error(tmp_path, capsys):
+    path = write_plan(
+        tmp_path, "plan.json", plan_document(OBJECTS / "cube.stl", GRASPS["cube.stl"])
+    )
+    with pytest.raises(SystemExit) as exit_info:
+        main(["reach", str(path), "--object-pose", "0", "0", "0"])
+    assert exit_info.value.code == 2
