@@ -5,9 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from fcgrasp.errors import InputError
-from fcgrasp.polyhedron import Polyhedron
+
+if TYPE_CHECKING:  # importing the model pulls in trimesh; building the parser must stay cheap
+    from fcgrasp.polyhedron import Polyhedron
 
 
 def add_mesh_arguments(parser: argparse.ArgumentParser) -> None:
