@@ -1,0 +1,242 @@
+"""The foundation commands `fcgrasp faces` and `fcgrasp check`: output, exit codes, bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from executor.cli import main
+
+OBJECTS = Path(__file__).resolve().parents[2] / "scenarios" / "objects"
+CUBE = OBJECTS / "cube.stl"
+
+# A 5 cm cube centred at the origin: an antipodal pair on x = +-0.025 and a thumb on y = -0.025,
+# all inward normals; with mu = 0.5 this is force-closure (tests/fcgrasp/test_closure.py).
+CLOSING = {
+    "mu": 0.5,
+    "center_of_mass": [0, 0, 0],
+    "contacts": [
+        {"point": [-0.025, 0, 0], "normal": [1, 0, 0]},
+        {"point": [0.025, 0, 0], "normal": [-1, 0, 0]},
+        {"point": [0, -0.025, 0], "normal": [0, 1, 0]},
+    ],
+}
+
+
+def run(argv: list[str], capsys) -> tuple[int, str, str]:
+    """Run the CLI in-process: exit code (from a return or a SystemExit), stdout, stderr."""
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as stop:
+        code = stop.code
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def grasp_file(tmp_path: Path, document, name: str = "grasp.json") -> Path:
+    path = tmp_path / name
+    path.write_text(document if isinstance(document, str) else json.dumps(document))
+    return path
+
+
+def assert_one_line_error(code: int, out: str, err: str, *fragments: str) -> None:
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.endswith("\n")
+    assert "Traceback" not in err
+    for fragment in fragments:
+        assert fragment in err
+
+
+# --- fcgrasp faces ----------------------------------------------------------------------------
+
+
+def test_faces_table(capsys):
+    code, out, err = run(["faces", CUBE], capsys)
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert lines[0] == (f"{CUBE}: 6 faces, volume 0.000125 m^3, centre of mass [0.0, 0.0, 0.025]")
+    assert lines[1].split() == ["id", "inward", "normal", "centroid", "(m)", "area", "(m^2)",
+                                "vertices", "support"]  # fmt: skip
+    assert set(lines[2]) == {"-", " "}
+    rows = lines[3:]
+    assert len(rows) == 6
+    # Face 4 is the bottom: inward normal +z, centroid at the origin, 5 x 5 cm, on the table.
+    assert rows[4].split() == ["4", "[0,", "0,", "1]", "[0,", "0,", "0]", "0.0025", "4", "yes"]
+    assert rows[5].split()[-1] == "4"  # the top is not a support face
+
+
+def test_faces_json_schema_1(capsys):
+    code, out, err = run(["faces", OBJECTS / "wedge.off", "--json"], capsys)
+    assert code == 0 and err == ""
+    document = json.loads(out)
+    assert list(document) == [
+        "schema", "source", "faces", "center_of_mass", "volume", "support_faces"
+    ]  # fmt: skip
+    assert document["schema"] == 1
+    assert document["source"] == str(OBJECTS / "wedge.off")
+    assert len(document["faces"]) == 5
+    for index, face in enumerate(document["faces"]):
+        assert list(face) == ["id", "normal", "centroid", "area", "vertices"]
+        assert face["id"] == index
+        assert np.linalg.norm(face["normal"]) == pytest.approx(1.0)
+        assert all(len(vertex) == 3 for vertex in face["vertices"])
+    # Hand values (tests/fcgrasp/test_faces.py): volume 0.08 * 0.04 / 2 * 0.06 = 9.6e-5 m^3,
+    # centre of mass (0.08/3, 0, 0.04/3), bottom face 0 of 0.08 x 0.06 = 0.0048 m^2.
+    assert document["volume"] == pytest.approx(9.6e-5)
+    np.testing.assert_allclose(document["center_of_mass"], [0.08 / 3, 0, 0.04 / 3], atol=1e-9)
+    assert document["support_faces"] == [0]
+    assert document["faces"][0]["area"] == pytest.approx(0.0048)
+    np.testing.assert_allclose(document["faces"][0]["normal"], [0, 0, 1])
+
+
+def test_faces_scale_and_angle_tolerance(capsys):
+    # --scale 100 makes the 5 cm cube 5 m: volume 125 m^3.
+    code, out, _ = run(["faces", CUBE, "--scale", "100", "--json"], capsys)
+    assert code == 0 and json.loads(out)["volume"] == pytest.approx(125.0, rel=1e-6)
+    code, out, _ = run(["faces", CUBE, "--angle-tolerance", "1", "--json"], capsys)
+    assert code == 0 and len(json.loads(out)["faces"]) == 6
+
+
+def test_faces_reports_fixed_defects_as_warnings(tmp_path, capsys):
+    # A tetrahedron with one triangle turned over: fixed, one warning line, exit 0.
+    path = tmp_path / "flipped.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 2 3 4\nf 3 1 4\n")
+    code, out, err = run(["faces", path], capsys)
+    assert code == 0 and "4 faces" in out
+    assert err == f"fcgrasp: warning: {path}: fixed inconsistent triangle winding\n"
+
+
+@pytest.mark.parametrize(
+    "argv, fragments",
+    [
+        (["faces", "missing.stl"], ["fcgrasp: error: missing.stl: no such file"]),
+        (["faces", "mesh.xyz"], ["unknown mesh format '.xyz'"]),
+        (["faces", CUBE, "--scale", "0"], ["scale must be a positive number"]),
+        (["faces", CUBE, "--scale", "abc"], ["argument --scale: invalid float value: 'abc'"]),
+        (["faces", CUBE, "--angle-tolerance", "-1"], ["angle tolerance must be in"]),
+        (["faces", CUBE, "--bogus"], ["unrecognized arguments: --bogus"]),
+        (["faces"], ["the following arguments are required: mesh"]),
+        (["bogus", CUBE], ["argument command: invalid choice: 'bogus'"]),
+        ([], ["the following arguments are required: command"]),
+    ],
+)
+def test_faces_and_usage_errors_exit_2_with_one_line(argv, fragments, capsys):
+    assert_one_line_error(*run(argv, capsys), *fragments)
+
+
+def test_faces_bad_mesh_exits_2(tmp_path, capsys):
+    path = tmp_path / "open.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n")
+    assert_one_line_error(*run(["faces", path], capsys), "not closed after vertex merging")
+
+
+def test_help_exits_0(capsys):
+    code, out, _ = run(["faces", "--help"], capsys)
+    assert code == 0 and "--angle-tolerance" in out
+    code, out, _ = run(["check", "--help"], capsys)
+    assert code == 0 and "--cone-edges" in out
+
+
+# --- fcgrasp check ----------------------------------------------------------------------------
+
+
+def test_check_force_closure_exits_0(tmp_path, capsys):
+    code, out, err = run(["check", grasp_file(tmp_path, CLOSING)], capsys)
+    assert code == 0 and err == ""
+    assert out.startswith("force-closure: epsilon = ")
+    # Without torque_scale rho is the largest centre-of-mass-to-contact distance: 0.025 m.
+    assert out.rstrip().endswith("(m = 8 cone edges, rho = 0.025 m)")
+
+
+def test_check_json(tmp_path, capsys):
+    path = grasp_file(tmp_path, {**CLOSING, "torque_scale": 0.05})
+    code, out, _ = run(["check", path, "--json", "--cone-edges", "6"], capsys)
+    document = json.loads(out)
+    assert code == 0
+    assert list(document) == ["schema", "epsilon", "force_closure", "closure"]
+    assert document["schema"] == 1 and document["force_closure"] is True
+    assert document["epsilon"] > 0
+    assert document["closure"] == {"cone_edges": 6, "torque_scale": 0.05, "tolerance": 1e-9}
+
+
+def test_check_not_force_closure_exits_1(tmp_path, capsys):
+    # mu = 0: three frictionless contacts never close.
+    path = grasp_file(tmp_path, {**CLOSING, "mu": 0})
+    code, out, err = run(["check", path], capsys)
+    assert code == 1 and err == ""
+    assert out.startswith("not force-closure: epsilon = 0 ")
+    code, out, _ = run(["check", path, "--json"], capsys)
+    assert code == 1 and json.loads(out)["force_closure"] is False
+
+
+CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
+
+
+@pytest.mark.parametrize(
+    "document, fragments",
+    [
+        ("{not json", ["grasp.json: not valid JSON (", "at line 1)"]),
+        ("[1, 2]", ["grasp.json: expected a JSON object"]),
+        ({"mu": 0.5, "contacts": [CONTACT]}, ["missing key 'center_of_mass'"]),
+        ({"mu": 0.5, "center_of_mass": [0, 0, 0]}, ["missing key 'contacts'"]),
+        ({"center_of_mass": [0, 0, 0], "contacts": [CONTACT]}, ["missing key 'mu'"]),
+        (
+            {"mu": 0.5, "center_of_mass": [0, 0, 0], "contacts": [{"point": [0, 0, 0]}]},
+            ["missing key 'normal'"],
+        ),
+        ({**CLOSING, "mu": "lots"}, ["malformed value"]),
+        ({**CLOSING, "mu": -0.5}, ["mu must be a non-negative number"]),
+        ({**CLOSING, "contacts": []}, ["contact points must be a non-empty list"]),
+        ({**CLOSING, "contacts": [1, 2]}, ["malformed value"]),
+        ({**CLOSING, "center_of_mass": [0, 0]}, ["the centre of mass must be [x, y, z]"]),
+        (
+            {**CLOSING, "contacts": [{"point": [1, 0], "normal": [-1, 0, 0]}]},
+            ["contact points must be a non-empty list of [x, y, z]"],
+        ),
+        ({**CLOSING, "torque_scale": "big"}, ["malformed value"]),
+        ({**CLOSING, "torque_scale": -1}, ["the torque scale must be positive"]),
+    ],
+)
+def test_check_bad_input_exits_2_with_one_line(tmp_path, capsys, document, fragments):
+    path = grasp_file(tmp_path, document)
+    assert_one_line_error(*run(["check", path], capsys), *fragments)
+
+
+@pytest.mark.parametrize(
+    "argv, fragments",
+    [
+        (["check", "absent.json"], ["absent.json: no such file"]),
+        (["check", "{grasp}", "--cone-edges", "2"], ["cone edges must be an integer >= 3"]),
+        (["check", "{grasp}", "--cone-edges", "x"], ["argument --cone-edges: invalid int value"]),
+        (["check", "{grasp}", "--fast"], ["unrecognized arguments: --fast"]),
+    ],
+)
+def test_check_usage_errors_exit_2(tmp_path, capsys, argv, fragments):
+    path = grasp_file(tmp_path, CLOSING)
+    argv = [str(path) if a == "{grasp}" else a for a in argv]
+    assert_one_line_error(*run(argv, capsys), *fragments)
+
+
+# --- the console script -----------------------------------------------------------------------
+
+
+def test_console_script_entry_point():
+    script = shutil.which("fcgrasp", path=str(Path(sys.executable).parent))
+    assert script is not None, "the fcgrasp console script is not installed next to python"
+    done = subprocess.run(
+        [script, "faces", str(CUBE), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, "PYTHONWARNINGS": "ignore"},
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["support_faces"] == [4]
