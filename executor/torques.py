@@ -151,6 +151,20 @@ def hand_torques(
     return joint_torques(jacobians[:, :, first:], forces, [limits[n] for n in names], names)
 
 
+def grasp_torques(hand, q: np.ndarray, solution, pose) -> TorqueCheck:
+    """Finger-joint torques of a force solution (object frame) for the object at ``pose``.
+
+    ``pose`` is the object's world pose (anything with ``rotation`` and
+    ``translation``, e.g. a ``pinocchio.SE3``); the solution's forces and
+    contact points are moved into the world, where the hand's Jacobians live.
+    """
+    if not solution.ok:
+        raise InputError(f"no forces to turn into torques: {solution.reason}")
+    rotation = np.asarray(pose.rotation, dtype=float)
+    points = solution.problem.points @ rotation.T + np.asarray(pose.translation, dtype=float)
+    return hand_torques(hand, q, rotate_forces(rotation, solution.forces), points)
+
+
 def rotate_forces(rotation: np.ndarray, forces: np.ndarray) -> np.ndarray:
     """Forces given in the object frame, expressed in the world: rows R f_i."""
     return np.asarray(forces, dtype=float).reshape(-1, 3) @ np.asarray(rotation, dtype=float).T

@@ -129,3 +129,45 @@ def test_hand_torques_agree_with_the_hand_module_and_its_urdf_limits():
         for frame, offset, force in zip(hand.tip_frame_ids, offsets, forces, strict=True)
     )
     np.testing.assert_allclose(on_pads.torques, expected[6:], atol=1e-6)
+
+
+def test_planned_cube_grasp_end_to_end_at_the_ik_configuration():
+    """Plan contacts -> forces (QP) -> IK configuration (executor.reach) -> τ within limits."""
+    from executor.force_problem import ForceProblem
+    from executor.forces import solve_forces
+    from executor.hand import default_hand
+    from executor.reach import Plan, PlannedGrasp, assess, scene_for
+    from executor.torques import grasp_torques
+
+    # Fingers side by side on the +x face, the thumb opposite on −x (a grasp the
+    # hand reaches; the planner's top cube grasp puts finger 2 on a side face,
+    # which this hand's IK reports off the pad).
+    points = np.array([[0.025, -0.012, 0.03], [0.025, 0.012, 0.03], [-0.025, 0.0, 0.03]])
+    normals = np.array([[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    grasp = PlannedGrasp(0, points, normals)
+    hand = default_hand()
+    pose, scene = scene_for(Plan("scenarios/objects/cube.stl", 1.0, (grasp,)), None)
+    report = assess(hand, grasp, pose, scene)
+    assert report.reachable, report.reason
+    problem = ForceProblem(points, normals, 0.5, [0, 0, 0.025], 0.1)
+    solution = solve_forces(problem)
+    assert solution.ok
+    check = grasp_torques(hand, report.q, solution, pose)
+    assert check.within_limits and len(check.torques) == 9
+    assert np.abs(check.torques).max() > 1e-3  # the fingers work against the squeeze
+    # The IK put the fingertip spheres on the contacts (centre = P - r n, within 0.5 mm),
+    # so the moment arms used for τ are the real ones.
+    world_points = points @ pose.rotation.T + pose.translation
+    centres = world_points - hand.tip_radius * (normals @ pose.rotation.T)
+    assert np.linalg.norm(report.tips - centres, axis=1).max() < 5e-4
+    # For a turned object, grasp_torques moves forces and contacts into the world.
+    turned = pin.SE3(pin.rpy.rpyToMatrix(0.1, -0.2, 0.4), np.array([0.01, -0.02, 0.03]))
+    by_hand = hand_torques(
+        hand,
+        report.q,
+        solution.forces @ turned.rotation.T,
+        points @ turned.rotation.T + turned.translation,
+    )
+    np.testing.assert_allclose(
+        grasp_torques(hand, report.q, solution, turned).torques, by_hand.torques, atol=1e-12
+    )
