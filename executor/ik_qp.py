@@ -27,7 +27,7 @@ SETTINGS = {
     "verbose": False,
     "eps_abs": 1e-8,
     "eps_rel": 1e-8,
-    "polish": False,
+    "polishing": False,
     "max_iter": 20000,
     "warm_starting": True,
 }
