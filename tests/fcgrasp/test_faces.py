@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
@@ -305,6 +305,7 @@ def test_face_ids_follow_the_first_triangle_of_each_face():
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), count=st.integers(5, 40))
+@example(seed=262562, count=37)  # two hull triangles 0.0099 deg apart: one bent face
 def test_random_convex_polyhedra(seed, count):
     rng = np.random.default_rng(seed)
     hull = trimesh.convex.convex_hull(rng.uniform(-0.05, 0.05, size=(count, 3)))
@@ -319,7 +320,10 @@ def test_random_convex_polyhedra(seed, count):
         assert np.linalg.norm(face.normal) == pytest.approx(1.0, abs=1e-12)
         # Inward: the centre of mass, and indeed the whole convex solid, is on the inner side.
         assert (polyhedron.center_of_mass - face.centroid) @ face.normal > 0
-        assert (polyhedron.vertices @ face.normal >= face.offset - 1e-9).all()
+        # Triangles within the angle tolerance (0.01 deg) may merge into a slightly bent face;
+        # its vertices then leave its mean plane by up to sin(0.01 deg) x diameter = 3e-6 m.
+        slack = np.sin(DEFAULT_ANGLE_TOLERANCE) * 0.1 * np.sqrt(3) + 1e-12
+        assert (polyhedron.vertices @ face.normal >= face.offset - slack).all()
         assert newell_area_vector(face.vertices) @ -face.normal > 0
         loop = [index[tuple(v)] for v in face.vertices]
         corners.update(loop)
