@@ -35,7 +35,9 @@ def group_faces(mesh: trimesh.Trimesh, angle_tolerance: float) -> np.ndarray:
 def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
     """The :class:`Face` objects of a labelled mesh (outward-wound triangles)."""
     count = int(labels.max()) + 1
-    triangles = mesh.triangles
+    vertices = np.asarray(mesh.vertices).view(np.ndarray)  # plain arrays: no cache tracking
+    corners = np.asarray(mesh.faces).view(np.ndarray)
+    triangles = np.asarray(mesh.triangles).view(np.ndarray)
     areas = mesh.area_faces
     outward = np.zeros((count, 3))
     np.add.at(outward, labels, mesh.face_normals * areas[:, None])
@@ -46,33 +48,48 @@ def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
     centroids /= face_area[:, None]
     offsets = np.einsum("ij,ij->i", inward, centroids)
 
-    boundaries = _boundary_loops(mesh, labels, count)
+    sizes = np.bincount(labels, minlength=count)
     order = np.argsort(labels, kind="stable")
-    split = np.cumsum(np.bincount(labels, minlength=count))[:-1]
-    triangles_of = np.split(triangles[order], split)
+    ends = np.cumsum(sizes)
+    starts = ends - sizes
+    sorted_triangles = triangles[order]
+    # A face of one triangle is bounded by that triangle (never collinear: it has an area).
+    single_loops = vertices[corners[order[starts]]]
+    boundaries = _boundary_loops(mesh, labels, sizes)
+    # Python lists of rows and scalars: indexing them in the loop is much cheaper than NumPy's.
+    normal_rows, centroid_rows, single_rows = list(inward), list(centroids), list(single_loops)
+    face_areas, face_offsets = face_area.tolist(), offsets.tolist()
+    bounds = zip(starts.tolist(), ends.tolist(), strict=True)
+    face_triangles = [sorted_triangles[start:end] for start, end in bounds]
     faces = []
-    for face_id in range(count):
-        loops = [mesh.vertices[loop] for loop in boundaries[face_id]]
-        loops = [_drop_collinear(loop) for loop in loops]
-        signed = [_signed_area(loop, -inward[face_id]) for loop in loops]
-        outer = int(np.argmax(signed))
+    for face_id, size in enumerate(sizes.tolist()):
+        if size == 1:
+            outer_loop, holes = single_rows[face_id], ()
+        else:
+            loops = [_drop_collinear(vertices[loop]) for loop in boundaries[face_id]]
+            signed = [_signed_area(loop, -inward[face_id]) for loop in loops]
+            outer = int(np.argmax(signed))
+            outer_loop = loops[outer]
+            holes = tuple(loop for i, loop in enumerate(loops) if i != outer)
         faces.append(
             Face(
                 id=face_id,
-                vertices=loops[outer],
-                holes=tuple(loop for i, loop in enumerate(loops) if i != outer),
-                normal=inward[face_id],
-                area=float(face_area[face_id]),
-                centroid=centroids[face_id],
-                offset=float(offsets[face_id]),
-                triangles=triangles_of[face_id],
+                vertices=outer_loop,
+                holes=holes,
+                normal=normal_rows[face_id],
+                area=face_areas[face_id],
+                centroid=centroid_rows[face_id],
+                offset=face_offsets[face_id],
+                triangles=face_triangles[face_id],
             )
         )
     return tuple(faces)
 
 
-def _boundary_loops(mesh: trimesh.Trimesh, labels: np.ndarray, count: int) -> list[list]:
-    """Vertex-index loops bounding each face, wound as the triangles are."""
+def _boundary_loops(
+    mesh: trimesh.Trimesh, labels: np.ndarray, sizes: np.ndarray
+) -> dict[int, list[list[int]]]:
+    """Vertex-index loops bounding each face of several triangles, wound as the triangles are."""
     directed = mesh.edges  # (3m, 2), edge k belongs to triangle k // 3
     edge_face = labels[np.arange(len(directed)) // 3]
     unique_id = mesh.edges_unique_inverse
@@ -82,18 +99,13 @@ def _boundary_loops(mesh: trimesh.Trimesh, labels: np.ndarray, count: int) -> li
     is_boundary = np.ones(len(directed), dtype=bool)
     is_boundary[by_edge[same_face].ravel()] = False
 
-    loops: list[list] = [[] for _ in range(count)]
-    sizes = np.bincount(labels, minlength=count)
-    single = sizes[labels] == 1
-    for triangle_index in np.flatnonzero(single):
-        loops[labels[triangle_index]].append(list(mesh.faces[triangle_index]))
-
-    keep = is_boundary & ~single[np.arange(len(directed)) // 3]
+    keep = is_boundary & (sizes[edge_face] > 1)
     successors: dict[int, dict[int, list[int]]] = {}
     for (start, end), face_id in zip(
         directed[keep].tolist(), edge_face[keep].tolist(), strict=True
     ):
         successors.setdefault(face_id, {}).setdefault(start, []).append(end)
+    loops: dict[int, list[list[int]]] = {}
     for face_id, nexts in successors.items():
         while nexts:
             start = min(nexts)
@@ -107,7 +119,7 @@ def _boundary_loops(mesh: trimesh.Trimesh, labels: np.ndarray, count: int) -> li
                     break
                 loop.append(following)
                 current = following
-            loops[face_id].append(loop)
+            loops.setdefault(face_id, []).append(loop)
     return loops
 
 
