@@ -10,9 +10,13 @@ validation, face grouping and face polygons):
 - ``gridded box``: a 10 x 6 x 4 cm box whose sides are 41 x 41 grids of
   squares, 20,172 triangles grouping into 6 faces (a CAD export).
 
-Each time is the median of 5 runs; the target is under 0.5 s. The baseline in
-the same run is trimesh's own coplanar grouping, ``mesh.facets``, computed on a
-fresh (uncached) copy of the already-loaded mesh.
+Columns: ``load (s)`` the whole :func:`load_polyhedron` (the target, under
+0.5 s) and its rate in triangles per second; ``faces (s)`` fcgrasp's grouping
+alone (``group_faces`` + ``build_faces``, adjacency included) and, in the same
+run as the baseline, ``trimesh facets (s)``: trimesh's own coplanar grouping
+``mesh.facets`` (groups of triangles only, no polygons, normals or centroids).
+Both grouping timings start from a fresh, uncached copy of the loaded mesh.
+Each time is the median of 5 runs.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_faces, group_faces
 from fcgrasp.loading import load_polyhedron
 
 TARGET_SECONDS = 0.5
@@ -82,21 +87,26 @@ def main() -> None:
             polyhedron = load_polyhedron(path)
             seconds = median_seconds(lambda path=path: load_polyhedron(path), args.repeats)
 
-            def facets(polyhedron=polyhedron) -> list:
-                fresh = trimesh.Trimesh(polyhedron.vertices, polyhedron.triangles, process=False)
-                return fresh.facets
+            def fresh(polyhedron=polyhedron) -> trimesh.Trimesh:
+                return trimesh.Trimesh(polyhedron.vertices, polyhedron.triangles, process=False)
 
-            baseline = median_seconds(facets, args.repeats)
-            rows.append((name, len(polyhedron.triangles), len(polyhedron.faces), seconds, baseline))
+            def ours(fresh=fresh) -> tuple:
+                mesh = fresh()
+                return build_faces(mesh, group_faces(mesh, DEFAULT_ANGLE_TOLERANCE))
+
+            grouping = median_seconds(ours, args.repeats)
+            baseline = median_seconds(lambda fresh=fresh: fresh().facets, args.repeats)
+            counts = (len(polyhedron.triangles), len(polyhedron.faces))
+            rows.append((name, *counts, seconds, grouping, baseline))
     print(
-        f"{'mesh':<12} {'triangles':>9} {'faces':>6} {'time (s)':>9} {'triangles/s':>12} "
-        f"{'trimesh facets (s)':>19}  target < {TARGET_SECONDS} s"
+        f"{'mesh':<12} {'triangles':>9} {'faces':>6} {'load (s)':>9} {'triangles/s':>12} "
+        f"{'faces (s)':>10} {'trimesh facets (s)':>19}  target: load < {TARGET_SECONDS} s"
     )
-    for name, triangles, faces, seconds, baseline in rows:
+    for name, triangles, faces, seconds, grouping, baseline in rows:
         verdict = "met" if seconds < TARGET_SECONDS else "MISSED"
         print(
             f"{name:<12} {triangles:>9} {faces:>6} {seconds:>9.3f} {triangles / seconds:>12,.0f} "
-            f"{baseline:>19.3f}  {verdict}"
+            f"{grouping:>10.3f} {baseline:>19.3f}  {verdict}"
         )
 
 
