@@ -12,7 +12,7 @@ whose orthogonal projection falls in that region: :func:`face_preimage`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 import shapely
@@ -32,7 +32,7 @@ class PlaneFrame:
 
     @cached_property
     def normal(self) -> np.ndarray:
-        return np.cross(self.x, self.y)
+        return cross(self.x, self.y)
 
     def project(self, points: np.ndarray) -> np.ndarray:
         """2-D coordinates of 3-D points (or directions)."""
@@ -49,12 +49,24 @@ def frame_from_x(x: np.ndarray, normal: np.ndarray) -> PlaneFrame:
     normal = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
     x = np.asarray(x, dtype=float) - (np.asarray(x) @ normal) * normal
     x /= np.linalg.norm(x)
-    return PlaneFrame(x=x, y=np.cross(normal, x))
+    return PlaneFrame(x=x, y=cross(normal, x))
 
 
-def face_polygon(face: Face) -> Polygon:
-    """The face as a shapely polygon (with holes) in its own 2-D frame."""
-    return Polygon(face.to_2d(face.vertices), [face.to_2d(hole) for hole in face.holes])
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The cross product of two 3-vectors (np.cross is slow on single vectors)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+@lru_cache(maxsize=4096)
+def face_polygon(face: Face, shrink: float = 0.0) -> Polygon:
+    """The face as a shapely polygon (with holes) in its own 2-D frame, optionally shrunk.
+
+    Cached per face object (faces are immutable and hash by identity).
+    """
+    polygon = Polygon(face.to_2d(face.vertices), [face.to_2d(hole) for hole in face.holes])
+    return polygon.buffer(-shrink, join_style="mitre") if shrink > 0 else polygon
 
 
 def face_map(face: Face, frame: PlaneFrame) -> tuple[np.ndarray, np.ndarray]:
@@ -84,20 +96,27 @@ def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:
 def face_preimage(
     face: Face, region: BaseGeometry, convex_region: Polygon, frame: PlaneFrame, radius: float
 ) -> BaseGeometry:
-    """The part of ``region`` (face coordinates) that projects into a convex plane region."""
+    """The part of ``region`` (face coordinates) that projects into a convex plane region.
+
+    When the face is not seen edge-on the projection is invertible and the
+    preimage is the region mapped back; edge-on, the face projects on a line
+    and the preimage is the band of face points whose image lies in the
+    chord of that line through the region.
+    """
     matrix, offset = face_map(face, frame)
-    result = region
-    for w, h in planar.convex_half_planes(convex_region):
-        g = w @ matrix
-        bound = h - w @ offset
-        if np.linalg.norm(g) <= 1e-12 * np.linalg.norm(w):
-            if bound < 0:
-                return Polygon()
-            continue
-        result = result.intersection(planar.half_plane(g, bound, np.zeros(2), radius))
-        if result.is_empty:
-            return result
-    return result
+    determinant = float(np.linalg.det(matrix))
+    if abs(determinant) > 1e-9 * float(np.abs(matrix).max()) ** 2:
+        inverse = np.linalg.inv(matrix)
+        shift = -inverse @ offset
+        back = shapely.affinity.affine_transform(convex_region, [*inverse.ravel(), *shift])
+        return region.intersection(back)
+    column = matrix[:, int(np.argmax(np.linalg.norm(matrix, axis=0)))]
+    direction = column / np.linalg.norm(column)
+    chord = convex_region.intersection(planar.line(offset, direction, radius))
+    if chord.is_empty:
+        return Polygon()
+    values = (planar.coordinates(chord) - offset) @ direction
+    return face_band_in_face(region, matrix.T @ direction, (values.min(), values.max()), radius)
 
 
 def face_band(
@@ -110,13 +129,21 @@ def face_band(
 ) -> BaseGeometry:
     """The part of a face region whose projection q satisfies lo <= q · axis <= hi."""
     matrix, offset = face_map(face, frame)
-    g = np.asarray(axis, dtype=float) @ matrix
     base = float(np.asarray(axis) @ offset)
-    lo, hi = interval[0] - base, interval[1] - base
-    if np.linalg.norm(g) <= 1e-12:
+    gradient = matrix.T @ np.asarray(axis, dtype=float)
+    return face_band_in_face(region, gradient, (interval[0] - base, interval[1] - base), radius)
+
+
+def face_band_in_face(
+    region: BaseGeometry, gradient: np.ndarray, interval: tuple[float, float], radius: float
+) -> BaseGeometry:
+    """The part of a face region where lo <= gradient · a <= hi (face coordinates a)."""
+    lo, hi = interval
+    scale = float(np.linalg.norm(gradient))
+    if scale <= 1e-12:
         return region if lo <= 0 <= hi else Polygon()
-    region = region.intersection(planar.half_plane(g, hi, np.zeros(2), radius))
-    return region.intersection(planar.half_plane(-g, -lo, np.zeros(2), radius))
+    axis = gradient / scale
+    return region.intersection(planar.band(lo / scale, hi / scale, axis, np.zeros(2), radius))
 
 
 def face_line(

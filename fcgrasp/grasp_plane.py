@@ -106,13 +106,11 @@ def build_grasp_plane(
 
 def _section(face, frame: PlaneFrame, height: float, security: float, index: int, tol):
     """a_i: the longest piece of Π_p ∩ (A_i shrunk by the security distance), in Π_p coords."""
-    polygon = face_polygon(face)
-    if security > 0:
-        polygon = polygon.buffer(-security, join_style="mitre")
-        if polygon.is_empty:
-            raise GraspPlaneError(
-                f"4: face {face.id} is narrower than twice the security distance ({security} m)"
-            )
+    polygon = face_polygon(face, security)
+    if polygon.is_empty:
+        raise GraspPlaneError(
+            f"4: face {face.id} is narrower than twice the security distance ({security} m)"
+        )
     # Face coordinates (a, b) lie on Π_p when g · (a, b) = height - normal · centroid.
     g = face.frame[:2] @ frame.normal
     if np.linalg.norm(g) < 1e-12:

@@ -123,6 +123,7 @@ def select_by_orientation(
     """
     normals = np.array([f.normal for f in faces], dtype=float).reshape(-1, 3)
     areas = np.array([f.area for f in faces], dtype=float)
+    areas = np.round(areas / max(areas.max(initial=0.0), 1e-300), 9)  # ties survive float noise
     if in_front is None:
         in_front = np.ones((len(faces), len(faces)), dtype=bool)
     gram = normals @ normals.T
@@ -162,9 +163,9 @@ def _classify(columns, gram, areas, mu, in_front):
     # Thumb: the member not in the closest pair (largest dot); ties -> larger area, lower id.
     d_ij, d_ik, d_jk = (np.round(g, 12) for g in (g_ij, g_ik, g_jk))
     a_i, a_j, a_k = areas[i], areas[j], areas[k]
+    thumb_is_i = (d_jk > d_ik) & (d_jk > d_ij)
+    thumb_is_j = (d_ik > d_ij) & (d_ik > d_jk)
     thumb_is_k = (d_ij > d_ik) & (d_ij > d_jk)
-    thumb_is_j = ~thumb_is_k & (d_ik > d_jk)
-    thumb_is_i = ~thumb_is_k & ~thumb_is_j & (d_jk > d_ik)
     tied = ~(thumb_is_i | thumb_is_j | thumb_is_k)
     best_dot = np.maximum(np.maximum(d_ij, d_ik), d_jk)
     score_i = np.where(d_jk == best_dot, a_i, -1.0)
