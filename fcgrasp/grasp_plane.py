@@ -7,6 +7,16 @@ a_i = Π_p ∩ A_i are cut from the faces shrunk by the security distance
 contact built on them keeps that distance from its face's border. A face
 whose section is several pieces (a non-convex face) keeps its longest piece.
 
+Decision (a departure, docs/planner.md): §4 assumes that φ_i < α lets each
+finger push inside its friction cone within Π_p. That holds when Π_p is
+parallel to the plane of the normals' tips (prisms: all normals coplanar),
+but a Π_p orthogonal to A3 can tilt a normal further from it than α (a
+regular tetrahedron's side faces: 28.1° > atan 0.5). When a normal leans
+from the paper's Π_p by more than the friction cone's inscribed half-angle
+atan(μ cos(π/8)), Π_p is instead taken parallel to the tip plane (through
+the same point, x still along a_3, y along n3 projected), where every normal
+leans by φ < α. ``orientation`` says which plane was used.
+
 Decision: P^p of non-parallel and simple sets (the common region of the
 strips swept by a_i along n_i^p) is clipped to U_a, as the paper does for
 double sets; unclipped it can reach outside the object, and area(P^p) over
@@ -28,6 +38,9 @@ from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.position import Tolerances
 from fcgrasp.selection import FaceSet
 
+ORTHOGONAL_TO_A3 = "orthogonal to A3"
+PARALLEL_TO_TIP_PLANE = "parallel to the tip plane"
+
 
 class GraspPlaneError(Exception):
     """The grasp plane of a set cannot be built (a rejection reason, not bad input)."""
@@ -46,6 +59,7 @@ class GraspPlane:
     c_ua: np.ndarray
     p_region: BaseGeometry
     c_ip: np.ndarray
+    orientation: str = ORTHOGONAL_TO_A3
 
     def lift(self, points_2d: np.ndarray) -> np.ndarray:
         """3-D points of Π_p from its 2-D coordinates."""
@@ -53,7 +67,7 @@ class GraspPlane:
 
 
 def build_grasp_plane(
-    face_set: FaceSet, polyhedron: Polyhedron, security_distance: float, tol: Tolerances
+    face_set: FaceSet, polyhedron: Polyhedron, mu: float, security_distance: float, tol: Tolerances
 ) -> GraspPlane:
     """Π_p for an accepted set (§3.3, first bullets)."""
     result = face_set.position
@@ -65,7 +79,7 @@ def build_grasp_plane(
         anchor = polyhedron.center_of_mass
     else:
         anchor = frame_s.lift(planar.centroid(result.f_region), polyhedron.center_of_mass @ n3)
-    frame = PlaneFrame(x=frame_s.x, y=n3)
+    frame, orientation = _plane_frame(face_set, frame_s.x, mu)
     height = float(frame.normal @ anchor)
 
     segments = tuple(
@@ -101,7 +115,26 @@ def build_grasp_plane(
         c_ua=c_ua,
         p_region=p_region,
         c_ip=planar.centroid(p_region),
+        orientation=orientation,
     )
+
+
+def _plane_frame(face_set: FaceSet, e_direction: np.ndarray, mu: float):
+    """Π_p orthogonal to A3 through e_A1A2, or parallel to the tip plane (module docstring)."""
+    normals = np.array([face.normal for face in face_set.faces])
+    n3 = normals[2]
+    paper = PlaneFrame(x=e_direction, y=n3)
+    usable = np.arctan(mu * np.cos(np.pi / 8))
+    if np.arcsin(np.abs(normals @ paper.normal).max()) < usable:
+        return paper, ORTHOGONAL_TO_A3
+    tip_normal = np.cross(normals[1] - normals[0], normals[2] - normals[0])
+    if np.linalg.norm(tip_normal) < 1e-9:
+        return paper, ORTHOGONAL_TO_A3
+    tip_normal /= np.linalg.norm(tip_normal)
+    y = n3 - (n3 @ tip_normal) * tip_normal
+    y /= np.linalg.norm(y)
+    x = np.cross(y, tip_normal)
+    return PlaneFrame(x=x if x @ e_direction >= 0 else -x, y=y), PARALLEL_TO_TIP_PLANE
 
 
 def _section(face, frame: PlaneFrame, height: float, security: float, index: int, tol):

@@ -96,7 +96,7 @@ def plan(
         raise InputError(f"security distance must be >= 0 metres, got {security_distance}")
     face_sets = select_face_sets(polyhedron, mu)
     tol = Tolerances.for_size(object_size(polyhedron))
-    ranking = rank(face_sets, polyhedron, security_distance, tol)
+    ranking = rank(face_sets, polyhedron, mu, security_distance, tol)
     grasps, failures = [], []
     for ranked in ranking:
         if len(grasps) == top_k:
@@ -112,7 +112,11 @@ def plan(
 
 
 def rank(
-    face_sets: list[FaceSet], polyhedron: Polyhedron, security_distance: float, tol: Tolerances
+    face_sets: list[FaceSet],
+    polyhedron: Polyhedron,
+    mu: float,
+    security_distance: float,
+    tol: Tolerances,
 ) -> list[RankedSet]:
     """§3.3 for the accepted sets, best Q first (ties by face ids); unbuildable sets last."""
     ranked = []
@@ -120,7 +124,7 @@ def rank(
         if not face_set.accepted:
             continue
         try:
-            plane = build_grasp_plane(face_set, polyhedron, security_distance, tol)
+            plane = build_grasp_plane(face_set, polyhedron, mu, security_distance, tol)
         except GraspPlaneError as error:
             ranked.append(RankedSet(face_set, None, None, str(error)))
             continue

@@ -1,0 +1,151 @@
+"""The whole planner: verified grasps on the shipped objects, §4 geometry, and random solids."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Point, Polygon
+
+from fcgrasp import shapes
+from fcgrasp.closure import check_force_closure
+from fcgrasp.frames import face_polygon
+from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
+from fcgrasp.planner import plan
+
+OBJECTS = Path(__file__).resolve().parents[2] / "scenarios" / "objects"
+SHIPPED = sorted(p.name for p in OBJECTS.iterdir() if p.suffix in {".stl", ".obj", ".ply", ".off"})
+SECURITY = 0.005
+
+
+@pytest.fixture(scope="module", params=SHIPPED)
+def shipped_plan(request):
+    polyhedron = load_polyhedron(OBJECTS / request.param)
+    return plan(polyhedron, 0.5, top_k=3, security_distance=SECURITY)
+
+
+def test_every_shipped_object_gets_a_verified_grasp(shipped_plan):
+    assert shipped_plan.reason is None
+    assert shipped_plan.grasps
+    polyhedron = shipped_plan.polyhedron
+    for grasp in shipped_plan.grasps:
+        # Re-check independently of the planner's own verdict.
+        again = check_force_closure(
+            grasp.points, grasp.normals, 0.5, polyhedron.center_of_mass, polyhedron.torque_scale
+        )
+        assert again.force_closure and again.epsilon > 0
+        assert grasp.closure.epsilon == pytest.approx(again.epsilon)
+
+
+def test_grasps_use_different_sets_best_quality_first(shipped_plan):
+    ids = [g.face_set.ids for g in shipped_plan.grasps]
+    assert len(set(ids)) == len(ids)
+    totals = [g.quality.total for g in shipped_plan.grasps]
+    assert totals == sorted(totals, reverse=True)
+
+
+def test_contacts_lie_on_their_faces_inside_the_security_margin(shipped_plan):
+    for grasp in shipped_plan.grasps:
+        for face, point in zip(grasp.face_set.faces, grasp.points, strict=True):
+            assert abs(face.normal @ point - face.offset) < 1e-9
+            inner = face_polygon(face).buffer(-SECURITY + 1e-7)
+            assert inner.covers(Point(face.to_2d(point[None])[0]))
+
+
+def test_force_lines_meet_in_the_meeting_point(shipped_plan):
+    # §4.1: the lines from each P_i along n_i^p pass through P_I (in Π_p).
+    for grasp in shipped_plan.grasps:
+        if grasp.face_set.kind == "double-opposite-parallel":
+            continue
+        plane, meeting = grasp.plane, grasp.construction.meeting_point
+        for point, direction in zip(grasp.construction.points_2d, plane.normals, strict=True):
+            offset = meeting - point
+            cross = offset[0] * direction[1] - offset[1] * direction[0]
+            assert abs(cross) < 1e-9 * np.linalg.norm(direction)
+            assert offset @ direction >= -1e-12  # P_I is on the inner side of P_i
+
+
+def test_double_set_fingers_straddle_the_thumb_line():
+    # §4.2: in Π_p, P1 and P2 lie on opposite sides of the line through P3 orthogonal to a_3.
+    outline = np.array([[0, 0], [0.08, 0], [0.08, 0.03], [0.03, 0.03], [0.03, 0.08], [0, 0.08]])
+    polyhedron = polyhedron_from_arrays(*_arrays(shapes.prism(outline, 0.04)))
+    result = plan(polyhedron, 0.5, top_k=3)
+    doubles = [g for g in result.grasps if g.face_set.kind == "double-opposite-parallel"]
+    assert doubles
+    for grasp in doubles:
+        p1, p2, p3 = grasp.construction.points_2d
+        assert (p1[0] - p3[0]) * (p2[0] - p3[0]) < 0
+
+
+def test_plan_is_deterministic():
+    polyhedron = load_polyhedron(OBJECTS / "wedge.off")
+    first, second = plan(polyhedron, 0.5, top_k=2), plan(polyhedron, 0.5, top_k=2)
+    assert [g.face_set.ids for g in first.grasps] == [g.face_set.ids for g in second.grasps]
+    for a, b in zip(first.grasps, second.grasps, strict=True):
+        assert np.array_equal(a.points, b.points)
+
+
+def test_tetrahedron_grasp_uses_the_tip_plane():
+    # Its side normals lean 28.1 deg from a grasp plane orthogonal to A3, more than
+    # atan(0.5): the planner takes Π_p parallel to the tip plane (z = -1/3) instead.
+    result = plan(polyhedron_from_arrays(*_arrays(shapes.regular_tetrahedron(0.08))), 0.5)
+    (grasp,) = result.grasps
+    assert grasp.plane.orientation == "parallel to the tip plane"
+    heights = grasp.points[:, 2]
+    assert np.ptp(heights) < 1e-9  # the tip plane is horizontal
+
+
+def _arrays(mesh):
+    return mesh.vertices, mesh.faces
+
+
+def random_outline(rng, concave: bool) -> np.ndarray:
+    """A star-shaped polygon: convex from sorted angles on a circle, concave with dents."""
+    count = int(rng.integers(4, 9))
+    angles = np.sort(rng.uniform(0, 2 * np.pi, count))
+    radii = np.full(count, 0.04)
+    if concave:
+        radii = rng.uniform(0.015, 0.045, count)
+    outline = np.column_stack([radii * np.cos(angles), radii * np.sin(angles)])
+    polygon = Polygon(outline)
+    if not concave:
+        outline = np.asarray(polygon.convex_hull.exterior.coords)[:-1]
+    return outline
+
+
+@settings(
+    max_examples=25,
+    deadline=None,
+    derandomize=True,
+    phases=[Phase.explicit, Phase.generate],
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(
+    st.integers(0, 100_000),
+    st.sampled_from(["hull", "prism", "concave prism"]),
+    st.floats(0.2, 0.9),
+)
+def test_random_solids_get_a_verified_grasp_or_a_reason(seed, kind, mu):
+    rng = np.random.default_rng(seed)
+    if kind == "hull":
+        points = rng.normal(size=(int(rng.integers(5, 12)), 3))
+        mesh = trimesh.convex.convex_hull(0.04 * points / np.linalg.norm(points, axis=1)[:, None])
+        mesh.vertices -= [0, 0, mesh.vertices[:, 2].min()]
+    else:
+        outline = random_outline(rng, concave=kind == "concave prism")
+        if Polygon(outline).area < 1e-4 or not Polygon(outline).is_valid:
+            return
+        mesh = shapes.prism(outline, float(rng.uniform(0.02, 0.08)))
+    polyhedron = polyhedron_from_arrays(mesh.vertices, mesh.faces)
+    result = plan(polyhedron, mu, top_k=2)
+    if result.grasps:
+        assert result.reason is None
+        for grasp in result.grasps:
+            verdict = check_force_closure(
+                grasp.points, grasp.normals, mu, polyhedron.center_of_mass, polyhedron.torque_scale
+            )
+            assert verdict.force_closure
+    else:
+        assert result.reason and "mu" in result.reason
