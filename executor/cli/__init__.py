@@ -18,7 +18,7 @@ import warnings
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning
 
-COMMANDS = ("faces", "check", "plan", "forces", "reach")
+COMMANDS = ("faces", "check", "plan", "forces", "reach", "run", "batch")
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
 

@@ -1,0 +1,55 @@
+"""Many scenarios in parallel processes; one row per scenario, one failure stops nothing."""
+
+from __future__ import annotations
+
+import csv
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
+
+
+def run_one(path: str, out: str) -> dict:
+    """Run one scenario in this process; the summary row (errors become rows too)."""
+    from executor.run import run_scenario
+    from executor.scenario import load_scenario
+    from fcgrasp.errors import FcgraspError
+
+    started = time.perf_counter()
+    row = {"scenario": Path(path).stem, "grasp": "", "stage": "", "held": False}
+    try:
+        scenario = load_scenario(path)
+        outcome = run_scenario(scenario, Path(out) / Path(path).stem)
+        grasp = outcome.result.get("grasp") or {}
+        row.update(exit=outcome.code, held=outcome.held, stage=outcome.result.get("stage", ""),
+                   grasp=grasp.get("index", ""), reason=outcome.reason or "")  # fmt: skip
+    except FcgraspError as error:
+        row.update(exit=2, stage="input", reason=str(error))
+    except Exception as error:  # a crash of one run is reported, the batch goes on
+        row.update(exit=3, stage="error", reason=f"{type(error).__name__}: {error}")
+    row["seconds"] = round(time.perf_counter() - started, 2)
+    return row
+
+
+def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=sys.stderr) -> list[dict]:
+    """Run every scenario with ``jobs`` processes; rows in input order, summary.csv in ``out``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows: dict[str, dict] = {}
+    with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = {pool.submit(run_one, str(p), str(out)): str(p) for p in paths}
+        for done, future in enumerate(as_completed(futures), start=1):
+            path = futures[future]
+            rows[path] = future.result()
+            row = rows[path]
+            verdict = "held" if row["held"] else ("error" if row["exit"] > 1 else "not held")
+            progress.write(f"[{done}/{len(paths)}] {row['scenario']}: {verdict}\n")
+            progress.flush()
+    ordered = [rows[str(p)] for p in paths]
+    with open(out / "summary.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(ordered)
+    return ordered

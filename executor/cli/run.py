@@ -1,0 +1,47 @@
+"""``fcgrasp run SCENARIO.toml --out DIR``: plan, reach, balance and execute a grasp in PyBullet.
+
+Writes DIR/plan.json, reach.json, forces.json, result.json, log.jsonl,
+PyBullet's state logs and grasp.png. Exit 0 when the object is held, 1 when it
+is dropped or a stage answers no (no grasp, unreachable, no forces), with the
+reason; 2 on a bad scenario (one line naming the key).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "run", help="execute a scenario in PyBullet (plan -> reach -> forces -> simulate)",
+        description=__doc__,
+    )  # fmt: skip
+    parser.add_argument("scenario", type=Path, help="scenario file (TOML, docs/scenarios.md)")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+    parser.set_defaults(run=run)
+
+
+def summary_line(name: str, outcome) -> str:
+    """One line: held/dropped, the reason, the run's numbers."""
+    result = outcome.result
+    if outcome.held:
+        hold = result["phases"]["hold"]
+        return (
+            f"{name}: held (grasp {result['grasp']['index']}, object moved "
+            f"{result['phases']['hold']['relative_to_hand'] * 1e3:.2f} mm in the hand during "
+            f"hold, rose to z = {hold['object_xyz_end'][2]:.3f} m; run "
+            f"{result['timing']['total']:.2f} s)"
+        )
+    return f"{name}: {outcome.reason}"
+
+
+def run(args: argparse.Namespace) -> int:
+    from executor.run import run_scenario
+    from executor.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    outcome = run_scenario(scenario, args.out)
+    print(summary_line(scenario.name, outcome))
+    print(f"files in {args.out}")
+    return outcome.code

@@ -1,0 +1,185 @@
+"""One scenario end to end: plan -> reach -> forces -> simulate, each stage's file in ``out``.
+
+Writes plan.json, reach.json, forces.json (the formats ``fcgrasp plan/reach/forces
+--json`` print), result.json, log.jsonl, PyBullet's logs and grasp.png. A stage
+that answers "no" (no force-closure grasp, none reachable, no forces within
+the limits, torques over the effort limits) ends the run with its reason;
+result.json is written in every case.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from executor.cli.output import SCHEMA, to_jsonable
+from executor.scenario import Scenario
+
+EXIT_HELD, EXIT_NEGATIVE = 0, 1
+
+
+@dataclass
+class RunOutcome:
+    """The exit code (0 held, 1 a negative answer), the reason and result.json's content."""
+
+    code: int
+    held: bool
+    reason: str | None
+    result: dict
+
+
+def _write(path: Path, document: dict) -> None:
+    path.write_text(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+
+
+def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> tuple[int, ...]:
+    """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z)."""
+    ids = []
+    for face in polyhedron.faces:
+        normal = pose[:3, :3] @ np.asarray(face.normal)
+        centroid = pose[:3, :3] @ np.asarray(face.centroid) + pose[:3, 3]
+        if normal[2] > math.cos(math.radians(1.0)) and abs(centroid[2]) < tolerance + 1e-9:
+            ids.append(int(face.id))
+    return tuple(ids)
+
+
+def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
+    """T_WO: the resting pose ("auto") or the scenario's X Y Z ROLL PITCH YAW."""
+    from fcgrasp.support import resting_pose
+
+    if scenario.pose is None:
+        return np.asarray(resting_pose(polyhedron), dtype=float)
+    pose = np.eye(4)
+    pose[:3, :3] = pin.rpy.rpyToMatrix(*scenario.pose[3:])
+    pose[:3, 3] = scenario.pose[:3]
+    return pose
+
+
+def _pose_values(pose: np.ndarray) -> list[float]:
+    return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
+
+
+def reach_with_swaps(hand, plan, pose_values):
+    """Grasps in rank order; when none is reachable, each again with fingers 1 and 2 swapped.
+
+    Returns (chosen report or None, every report, the grasp used, swapped?).
+    """
+    from executor.reach import PlannedGrasp, assess, scene_for
+
+    pose, scene = scene_for(plan, pose_values)
+    tried = []
+    for swapped in (False, True):
+        for grasp in plan.grasps:
+            if swapped:
+                order = [1, 0, 2]
+                grasp = PlannedGrasp(grasp.index, grasp.points[order], grasp.normals[order])
+            report = assess(hand, grasp, pose, scene)
+            tried.append((report, swapped))
+            if report.reachable:
+                return report, tried, grasp, swapped
+    return None, tried, None, False
+
+
+def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
+    """Run a scenario and write every file into ``out`` (created if needed)."""
+    from executor.cli.reach import document as reach_document
+    from executor.force_problem import ForceProblem
+    from executor.forces import solve_forces
+    from executor.hand import default_hand, load_hand
+    from executor.reach import parse_plan
+    from executor.sim_object import WOOD_DENSITY, mass_properties
+    from executor.simulation import GraspToExecute, simulate
+    from executor.torques import grasp_torques
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.planner import plan
+    from fcgrasp.report import plan_document
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    timing: dict[str, float] = {}
+    result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
+
+    def finish(reason: str | None, stage: str, held: bool = False) -> RunOutcome:
+        result.update(held=held, reason=reason, stage=stage, timing=timing)
+        _write(out / "result.json", result)
+        return RunOutcome(EXIT_HELD if held else EXIT_NEGATIVE, held, reason, result)
+
+    started = time.perf_counter()
+    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale)
+    pose = object_pose(scenario, polyhedron)
+    polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, pose))
+    planned = plan(
+        polyhedron, scenario.mu, top_k=scenario.top_k, security_distance=scenario.security_distance
+    )
+    plan_doc = {"schema": SCHEMA, **plan_document(planned, scale=scenario.scale)}
+    _write(out / "plan.json", plan_doc)
+    timing["plan"] = time.perf_counter() - started
+    mass = scenario.mass if scenario.mass is not None else polyhedron.mesh.volume * WOOD_DENSITY
+    result.update(mass=mass, mu=scenario.mu, object_pose=pose)
+    if not planned.grasps:
+        return finish(f"no grasp: {planned.reason}", "plan")
+
+    t = time.perf_counter()
+    hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
+    chosen, tried, grasp, swapped = reach_with_swaps(hand, parse_plan(plan_doc), _pose_values(pose))
+    reach_doc = reach_document(hand, chosen, [r for r, _ in tried])
+    reach_doc["fingers_swapped"] = swapped
+    reach_doc["tried_swapped"] = [s for _, s in tried]
+    _write(out / "reach.json", reach_doc)
+    timing["reach"] = time.perf_counter() - t
+    if chosen is None:
+        reasons = "; ".join(
+            f"grasp {r.grasp_index}{' swapped' if s else ''}: {r.reason}" for r, s in tried
+        )
+        return finish(f"unreachable: {reasons}", "reach")
+    result["grasp"] = {
+        "index": grasp.index,
+        "fingers_swapped": swapped,
+        "faces": plan_doc["grasps"][grasp.index]["faces"],
+        "contacts": [
+            {"finger": i + 1, "point": grasp.points[i], "normal": grasp.normals[i]}
+            for i in range(3)
+        ],
+    }
+
+    t = time.perf_counter()
+    gravity = pose[:3, :3].T @ np.array([0.0, 0.0, -9.81])
+    problem = ForceProblem(
+        grasp.points, grasp.normals, scenario.mu, polyhedron.center_of_mass, mass=mass,
+        gravity=gravity, f_min=scenario.f_min, f_max=scenario.f_max,
+    )  # fmt: skip
+    solution = solve_forces(problem)
+    _write(out / "forces.json", {**solution.as_dict(), "capacity": None})
+    timing["forces"] = time.perf_counter() - t
+    if not solution.ok:
+        return finish(f"forces {solution.status}: {solution.reason}", "forces")
+    torques = grasp_torques(hand, chosen.q, solution, pin.SE3(pose[:3, :3], pose[:3, 3]))
+    result["torques"] = torques.as_dict()
+    if not torques.within_limits:
+        return finish(
+            f"infeasible: joint {torques.worst_joint} needs more than its effort limit", "forces"
+        )
+
+    t = time.perf_counter()
+    mesh = polyhedron.mesh
+    to_execute = GraspToExecute(
+        mesh, mass_properties(mesh, mass), scenario.mu, pose, chosen.q,
+        solution.forces, grasp.points, grasp.normals,
+    )  # fmt: skip
+    cache = cache_dir if cache_dir is not None else scenario.path.parent / ".cache"
+    simulated = simulate(hand, to_execute, scenario.settings, out_dir=out, cache_dir=cache)
+    timing["simulate"] = time.perf_counter() - t
+    timing["total"] = time.perf_counter() - started
+    result.update(simulated.as_dict())
+    return finish(simulated.reason, "simulate", held=simulated.held)
+
+
+def with_settings(scenario: Scenario, **changes) -> Scenario:
+    """The scenario with some execution settings changed (tests, benchmarks)."""
+    return replace(scenario, settings=replace(scenario.settings, **changes))

@@ -1,0 +1,91 @@
+"""What a simulation leaves behind: JSON-lines step states, PyBullet's state logs, a picture."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from executor.cli.output import to_jsonable
+
+
+class StepLog:
+    """Per-step states as JSON lines, one line every ``every`` steps (no file: does nothing)."""
+
+    def __init__(self, path: Path | None, every: int = 10) -> None:
+        self.every = max(1, int(every))
+        self._file = None if path is None else open(path, "w")  # noqa: SIM115
+
+    def due(self, step: int) -> bool:
+        """True when step ``step`` is to be written."""
+        return self._file is not None and step % self.every == 0
+
+    def write(self, record: dict) -> None:
+        """Append one state (NumPy values allowed)."""
+        if self._file is not None:
+            self._file.write(json.dumps(to_jsonable(record), separators=(",", ":")) + "\n")
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+
+def start_state_logs(client: int, out_dir: Path, bodies: list[int]) -> list[int]:
+    """PyBullet's own binary logs: generic-robot states and contact points of the bodies."""
+    import pybullet as p
+
+    return [
+        p.startStateLogging(
+            p.STATE_LOGGING_GENERIC_ROBOT,
+            str(out_dir / "pybullet_robot.bin"),
+            objectUniqueIds=bodies,
+            physicsClientId=client,
+        ),
+        p.startStateLogging(
+            p.STATE_LOGGING_CONTACT_POINTS,
+            str(out_dir / "pybullet_contacts.bin"),
+            bodyUniqueIdA=bodies[0],
+            physicsClientId=client,
+        ),
+    ]
+
+
+def stop_state_logs(client: int, ids: list[int]) -> None:
+    import pybullet as p
+
+    for log_id in ids:
+        p.stopStateLogging(log_id, physicsClientId=client)
+
+
+def render_picture(
+    client: int, path: Path, target: np.ndarray, width: int = 640, height: int = 480
+) -> Path:
+    """A TinyRenderer PNG (headless, CPU) looking at ``target`` from the side and above."""
+    import pybullet as p
+    from PIL import Image
+
+    target = np.asarray(target, dtype=float)
+    view = p.computeViewMatrix(
+        cameraEyePosition=(target + np.array([0.26, -0.36, 0.20])).tolist(),
+        cameraTargetPosition=target.tolist(),
+        cameraUpVector=[0, 0, 1],
+    )
+    projection = p.computeProjectionMatrixFOV(
+        fov=45, aspect=width / height, nearVal=0.01, farVal=3.0
+    )
+    _, _, rgba, _, _ = p.getCameraImage(
+        width,
+        height,
+        viewMatrix=view,
+        projectionMatrix=projection,
+        renderer=p.ER_TINY_RENDERER,
+        lightDirection=[0.4, -0.6, 2.0],
+        shadow=0,
+        physicsClientId=client,
+    )
+    image = np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(image).save(path)
+    return path

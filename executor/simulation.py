@@ -1,0 +1,399 @@
+"""Execute a grasp in PyBullet (DIRECT): place, close, squeeze, lift, hold; held or dropped.
+
+Phases (docs/execution.md):
+
+1. **settle** – the object rests on the table plane z = 0 with the hand at the
+   IK wrist pose, fingers open (each fingertip retracted ``open_distance``
+   along its contact's outward normal).
+2. **close** – position control (PyBullet's motors, effort-limited) from the
+   open configuration to the IK configuration.
+3. **squeeze** – torque control: τ = J(q)ᵀ f(t) + g(q) + K_p (q* − q) − K_d q̇,
+   f ramped from 0 to the QP's fingertip forces, g Pinocchio's gravity torques
+   of the fingers at the palm's current pose, q* the IK configuration; every
+   torque clipped to the URDF effort limit.
+4. **lift** – the palm's constraint rises ``lift_height`` (smooth cosine profile).
+5. **hold** – the palm stays still ``hold_time``; disturbances (force/torque
+   on the object's centre of mass, world frame) start at times counted from
+   the start of this phase.
+
+Held: at the end, the object's pose relative to the palm differs from the one
+at the end of the squeeze by less than 1 cm and 10 deg.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import trimesh
+
+from executor.hand import Hand
+from executor.kinematics import fingertip_jacobians, fingertips
+from executor.sim_hand import HandBody, load_hand_body
+from executor.sim_log import StepLog, render_picture, start_state_logs, stop_state_logs
+from executor.sim_object import (
+    MassProperties,
+    create_object_body,
+    pose_from_pybullet,
+)
+from executor.torques import hand_torques
+
+HELD_DISTANCE = 0.01
+HELD_ANGLE = math.radians(10.0)
+PHASES = ("settle", "close", "squeeze", "lift", "hold")
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """A force (N) and torque (N m) on the centre of mass, world frame, from ``start`` (s)."""
+
+    force: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    torque: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    start: float = 0.0
+    duration: float = 0.0
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """Time step (s), solver iterations, phase durations (s) and gains of the execution."""
+
+    time_step: float = 1.0 / 2000.0
+    solver_iterations: int = 100
+    lift_height: float = 0.10
+    hold_time: float = 2.0
+    disturbances: tuple[Disturbance, ...] = ()
+    settle_time: float = 0.2
+    close_time: float = 0.4
+    squeeze_time: float = 0.3
+    lift_time: float = 1.0
+    open_distance: float = 0.02
+    approach_gap: float = 0.002
+    bandwidth: float = 100.0
+    damping_ratio: float = 1.0
+    log_every: int = 10
+
+
+@dataclass(frozen=True, eq=False)
+class GraspToExecute:
+    """The object (object-frame mesh, mass properties, μ, world pose) and the hand's grasp.
+
+    ``q`` is the IK configuration (Pinocchio order); ``forces`` (3, 3) the QP's
+    forces of fingers 1, 2, 3 on the object and ``points`` (3, 3) the contacts,
+    both in the object frame.
+    """
+
+    mesh: trimesh.Trimesh
+    properties: MassProperties
+    mu: float
+    pose: np.ndarray
+    q: np.ndarray
+    forces: np.ndarray
+    points: np.ndarray
+    normals: np.ndarray
+
+
+@dataclass
+class SimResult:
+    """Held or not, and what happened on the way (SI units, degrees where named _deg)."""
+
+    held: bool
+    reason: str | None
+    phases: dict[str, dict] = field(default_factory=dict)
+    touched_links: list[str] = field(default_factory=list)
+    fingers: list[dict] = field(default_factory=list)
+    convex: bool = True
+    steps: int = 0
+    simulated_time: float = 0.0
+    wall_time: float = 0.0
+    phase_wall_times: dict[str, float] = field(default_factory=dict)
+    settings: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        return {
+            "held": self.held,
+            "reason": self.reason,
+            "phases": self.phases,
+            "touched_links": self.touched_links,
+            "fingers": self.fingers,
+            "convex_shape": self.convex,
+            "steps": self.steps,
+            "simulated_time": self.simulated_time,
+            "wall_time": self.wall_time,
+            "phase_wall_times": self.phase_wall_times,
+            "settings": self.settings,
+        }
+
+
+def open_configuration(hand: Hand, q: np.ndarray, normals: np.ndarray, distance: float):
+    """q with every fingertip moved ``distance`` along −n_i (away from the object).
+
+    Damped least squares on the finger joints (wrist fixed), clipped to the limits.
+    """
+    start = fingertips(hand, q).centres
+    goal = start - distance * np.asarray(normals)
+    q = np.array(q, dtype=float)
+    for _ in range(60):
+        error = goal - fingertips(hand, q).centres
+        if np.abs(error).max() < 1e-4:
+            break
+        jac = fingertip_jacobians(hand, q)[:, :, 6:].reshape(9, -1)
+        step = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(9), error.reshape(-1))
+        q[7:] = np.clip(q[7:] + step, hand.lower, hand.upper)
+    return q
+
+
+def _relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Distance (m) and angle (rad) between two 4x4 poses."""
+    delta = np.linalg.inv(a) @ b
+    cosine = np.clip((np.trace(delta[:3, :3]) - 1.0) / 2.0, -1.0, 1.0)
+    return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(math.acos(cosine))
+
+
+class _Run:
+    """One simulation: the PyBullet client, the bodies and the per-step bookkeeping."""
+
+    def __init__(self, hand: Hand, grasp: GraspToExecute, settings: SimSettings, out_dir, cache):
+        import pybullet as p
+
+        self.p, self.hand, self.grasp, self.settings = p, hand, grasp, settings
+        self.client = p.connect(p.DIRECT)
+        c = self.client
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=settings.time_step,
+            numSolverIterations=settings.solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
+        plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
+        self.table = p.createMultiBody(0, plane, physicsClientId=c)
+        p.changeDynamics(self.table, -1, lateralFriction=grasp.mu, physicsClientId=c)
+        self.object, self.convex = create_object_body(
+            c, grasp.mesh, grasp.properties, grasp.mu, grasp.pose, cache
+        )
+        self.body_to_object = grasp.properties.body_from_object()
+        wrist = hand.wrist_pose(grasp.q)
+        self.wrist0 = wrist.homogeneous
+        normals_world = grasp.normals @ grasp.pose[:3, :3].T
+        self.q_open = open_configuration(hand, grasp.q, normals_world, settings.open_distance)
+        self.q_near = open_configuration(hand, grasp.q, normals_world, settings.approach_gap)
+        self.hand_body: HandBody = load_hand_body(c, hand, self.wrist0, self.q_open[7:])
+        forces_world = grasp.forces @ grasp.pose[:3, :3].T
+        points_world = grasp.points @ grasp.pose[:3, :3].T + grasp.pose[:3, 3]
+        self.planned_world = forces_world
+        self.tau_ff = hand_torques(hand, grasp.q, forces_world, points_world).torques
+        self.limits = np.array([hand.effort_limits()[n] for n in hand.joint_names])
+        self.data = hand.model.createData()
+        inertia = np.diag(pin.crba(hand.model, self.data, grasp.q))[6:]
+        self.kp = inertia * settings.bandwidth**2
+        self.kd = inertia * 2.0 * settings.damping_ratio * settings.bandwidth
+        self.step_count, self.time = 0, 0.0
+        self.log = StepLog(None if out_dir is None else Path(out_dir) / "log.jsonl",
+                           settings.log_every)  # fmt: skip
+        self.log_ids = [] if out_dir is None else start_state_logs(
+            c, Path(out_dir), [self.hand_body.body, self.object])  # fmt: skip
+        self.touched: set[str] = set()
+        self.last_torques = np.zeros(9)
+
+    # -- state ------------------------------------------------------------------
+    def object_pose(self) -> np.ndarray:
+        position, orientation = self.p.getBasePositionAndOrientation(
+            self.object, physicsClientId=self.client
+        )
+        return pose_from_pybullet(position, orientation) @ self.body_to_object
+
+    def finger_contacts(self) -> np.ndarray:
+        """(3, 3) world force of each fingertip on the object; records every touching link."""
+        forces = np.zeros((3, 3))
+        for contact in self.p.getContactPoints(
+            bodyA=self.object, bodyB=self.hand_body.body, physicsClientId=self.client
+        ):
+            link = contact[4]
+            self.touched.add(self.hand_body.links[link])
+            force = contact[9] * np.asarray(contact[7])
+            force += contact[10] * np.asarray(contact[11]) + contact[12] * np.asarray(contact[13])
+            if link in self.hand_body.tip_links:
+                forces[self.hand_body.tip_links.index(link)] += force
+        return forces
+
+    # -- control ----------------------------------------------------------------
+    def position_control(self, targets: np.ndarray) -> None:
+        self.p.setJointMotorControlArray(
+            self.hand_body.body, self.hand_body.joints, self.p.POSITION_CONTROL,
+            targetPositions=targets.tolist(), forces=self.limits.tolist(),
+            positionGains=[0.3] * 9, physicsClientId=self.client,
+        )  # fmt: skip
+
+    def torque_control(self, scale: float) -> None:
+        q_pin = self.hand_body.pinocchio_q()
+        positions, velocities = self.hand_body.state()
+        gravity = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
+        tau = (
+            scale * self.tau_ff
+            + gravity
+            + self.kp * (self.grasp.q[7:] - positions)
+            - self.kd * velocities
+        )
+        tau = np.clip(tau, -self.limits, self.limits)
+        self.last_torques = tau
+        self.p.setJointMotorControlArray(
+            self.hand_body.body, self.hand_body.joints, self.p.TORQUE_CONTROL,
+            forces=tau.tolist(), physicsClientId=self.client,
+        )  # fmt: skip
+
+    def release_motors(self) -> None:
+        """Disable PyBullet's default velocity motors so torque control acts alone."""
+        self.p.setJointMotorControlArray(
+            self.hand_body.body, self.hand_body.joints, self.p.VELOCITY_CONTROL,
+            forces=[0.0] * 9, physicsClientId=self.client,
+        )  # fmt: skip
+
+    def apply_disturbances(self, t_hold: float) -> None:
+        for d in self.settings.disturbances:
+            if d.start <= t_hold < d.start + d.duration:
+                com = self.object_pose() @ np.append(self.grasp.properties.center_of_mass, 1.0)
+                frame, c = self.p.WORLD_FRAME, self.client
+                self.p.applyExternalForce(
+                    self.object, -1, list(d.force), com[:3].tolist(), frame, physicsClientId=c
+                )
+                self.p.applyExternalTorque(
+                    self.object, -1, list(d.torque), frame, physicsClientId=c
+                )
+
+    def step(self, phase: str) -> None:
+        self.p.stepSimulation(physicsClientId=self.client)
+        self.step_count += 1
+        self.time += self.settings.time_step
+        if self.log.due(self.step_count):
+            positions, _ = self.hand_body.state()
+            pose = self.object_pose()
+            self.log.write({
+                "t": self.time, "phase": phase, "object_xyz": pose[:3, 3],
+                "object_R": pose[:3, :3], "joints": positions, "torques": self.last_torques,
+                "finger_forces": self.finger_contacts(),
+            })  # fmt: skip
+
+    def close(self) -> None:
+        self.log.close()
+        stop_state_logs(self.client, self.log_ids)
+        self.p.disconnect(self.client)
+
+
+def simulate(
+    hand: Hand,
+    grasp: GraspToExecute,
+    settings: SimSettings | None = None,
+    out_dir: str | Path | None = None,
+    cache_dir: str | Path | None = None,
+) -> SimResult:
+    """Run the five phases; write log.jsonl, PyBullet logs and grasp.png into ``out_dir``."""
+    settings = SimSettings() if settings is None else settings
+    cache = Path(cache_dir) if cache_dir is not None else Path.home() / ".cache" / "fcgrasp"
+    started = time.perf_counter()
+    run = _Run(hand, grasp, settings, out_dir, cache)
+    dt = settings.time_step
+    phases, walls = {}, {}
+    try:
+        n = {name: max(1, round(getattr(settings, f"{name}_time") / dt)) for name in PHASES}
+        samples: dict[str, np.ndarray] = {}
+        run.position_control(run.q_open[7:])
+        for phase in PHASES:
+            wall = time.perf_counter()
+            world0, wrist0 = run.object_pose(), run.hand_body.wrist()
+            if phase == "squeeze":
+                run.release_motors()
+            forces_sum = np.zeros((3, 3))
+            for k in range(n[phase]):
+                s = (k + 1) / n[phase]
+                if phase == "close":
+                    run.position_control(run.q_open[7:] + s * (run.q_near[7:] - run.q_open[7:]))
+                elif phase == "squeeze":
+                    run.torque_control(min(1.0, 2.0 * s))
+                elif phase in ("lift", "hold"):
+                    run.torque_control(1.0)
+                if phase == "lift":
+                    wrist = run.wrist0.copy()
+                    wrist[2, 3] += settings.lift_height * 0.5 * (1.0 - math.cos(math.pi * s))
+                    run.hand_body.move_to(wrist)
+                if phase == "hold":
+                    run.apply_disturbances(k * dt)
+                run.step(phase)
+                if phase in ("squeeze", "hold") and k >= n[phase] // 2:
+                    forces_sum += run.finger_contacts()
+            world1, wrist1 = run.object_pose(), run.hand_body.wrist()
+            in_hand0, in_hand1 = np.linalg.inv(wrist0) @ world0, np.linalg.inv(wrist1) @ world1
+            moved, turned = _relative(world0, world1)
+            slid, slid_angle = _relative(in_hand0, in_hand1)
+            phases[phase] = {
+                "duration": n[phase] * dt,
+                "object_displacement": moved,
+                "object_rotation_deg": math.degrees(turned),
+                "relative_to_hand": slid,
+                "relative_to_hand_deg": math.degrees(slid_angle),
+                "object_xyz_end": world1[:3, 3],
+            }
+            if phase in ("squeeze", "hold"):
+                samples[phase] = forces_sum / (n[phase] - n[phase] // 2)
+            samples[f"{phase}_in_hand"] = in_hand1
+            samples[f"{phase}_tips"] = _tips_in_object(hand, run.hand_body.pinocchio_q(), world1)
+            walls[phase] = time.perf_counter() - wall
+        if out_dir is not None:
+            render_picture(run.client, Path(out_dir) / "grasp.png", run.object_pose()[:3, 3])
+        result = _verdict(run, samples, phases)
+    finally:
+        run.close()
+    result.phases, result.phase_wall_times = phases, walls
+    result.steps, result.simulated_time = run.step_count, run.time
+    result.wall_time = time.perf_counter() - started
+    result.settings = {
+        "time_step": dt, "solver_iterations": settings.solver_iterations,
+        "lift_height": settings.lift_height, "hold_time": settings.hold_time,
+        "control": "position (close), torque J^T f + g + PD (squeeze, lift, hold)",
+        "bandwidth": settings.bandwidth, "damping_ratio": settings.damping_ratio,
+    }  # fmt: skip
+    return result
+
+
+def _tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.ndarray:
+    centres = fingertips(hand, q).centres
+    inverse = np.linalg.inv(object_pose)
+    return centres @ inverse[:3, :3].T + inverse[:3, 3]
+
+
+def _verdict(run: _Run, samples: dict, phases: dict) -> SimResult:
+    distance, angle = _relative(samples["squeeze_in_hand"], samples["hold_in_hand"])
+    lifted = phases["hold"]["object_xyz_end"][2] - phases["settle"]["object_xyz_end"][2]
+    held = distance < HELD_DISTANCE and angle < HELD_ANGLE
+    reason = None
+    if not held:
+        reason = (
+            f"dropped: the object moved {distance * 1e3:.1f} mm and {math.degrees(angle):.1f} deg "
+            f"relative to the hand between squeeze and the end of hold (limits "
+            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); "
+            f"it rose {lifted * 1e3:.1f} mm"
+        )
+    slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
+    rotation = run.grasp.pose[:3, :3]
+    fingers = [
+        {
+            "finger": i + 1,
+            "planned_force": run.planned_world[i],
+            "measured_force_squeeze": samples["squeeze"][i],
+            "measured_force_hold": samples["hold"][i],
+            "planned_normal": float(run.planned_world[i] @ (rotation @ run.grasp.normals[i])),
+            "slip": float(slip[i]),
+        }
+        for i in range(3)
+    ]
+    return SimResult(
+        held=held,
+        reason=reason,
+        touched_links=sorted(run.touched),
+        fingers=fingers,
+        convex=run.convex,
+    )
