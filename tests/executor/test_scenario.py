@@ -1,0 +1,81 @@
+"""Scenario files: defaults, paths relative to the file, and bad input naming the key (exit 2)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from executor.cli import main
+from executor.scenario import DEFAULT_MU, load_scenario
+from fcgrasp.errors import InputError
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    return path
+
+
+MESH = f'mesh = "{(SCENARIOS / "objects" / "box.obj").as_posix()}"'
+
+
+def test_shipped_box_scenario_resolves_the_mesh_and_defaults():
+    scenario = load_scenario(SCENARIOS / "box.toml")
+    assert scenario.mesh == (SCENARIOS / "objects" / "box.obj").resolve()
+    assert scenario.mu == DEFAULT_MU and scenario.mass is None and scenario.pose is None
+    assert scenario.settings.lift_height == pytest.approx(0.10)
+    assert scenario.settings.hold_time == pytest.approx(2.0)
+
+
+def test_every_shipped_scenario_loads():
+    for path in SCENARIOS.glob("*.toml"):
+        assert load_scenario(path).mesh.is_file(), path
+
+
+def test_pose_and_disturbances(tmp_path):
+    path = _write(
+        tmp_path,
+        f"[object]\n{MESH}\npose = [0.1, 0, 0, 0, 0, 1.57]\nmass = 0.2\n"
+        "[execution]\ndisturbances = [{force = [0, 0, -1], start = 0.5, duration = 0.1}]\n",
+    )
+    scenario = load_scenario(path)
+    assert scenario.pose == (0.1, 0.0, 0.0, 0.0, 0.0, 1.57)
+    assert scenario.mass == 0.2
+    (disturbance,) = scenario.settings.disturbances
+    assert disturbance.force == (0.0, 0.0, -1.0) and disturbance.torque == (0.0, 0.0, 0.0)
+    assert disturbance.start == 0.5 and disturbance.duration == 0.1
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("[object]\nmu = 0.5\n", "object.mesh"),
+        (f"[object]\n{MESH}\ncolour = 'red'\n", "object.colour"),
+        (f"[object]\n{MESH}\nmu = 'high'\n", "object.mu"),
+        (f"[object]\n{MESH}\n[planner]\ntop_k = 2.5\n", "planner.top_k"),
+        (f"[object]\n{MESH}\n[execution]\nhold_time = -1\n", "execution.hold_time"),
+        (f"[object]\n{MESH}\n[robot]\nx = 1\n", "robot"),
+        ('[object]\nmesh = "no_such.stl"\n', "object.mesh"),
+        (f"[object]\n{MESH}\npose = 'upright'\n", "object.pose"),
+        (f"[object]\n{MESH}\n[execution]\ndisturbances = [{{force = [1, 2]}}]\n", "force"),
+    ],
+)
+def test_bad_scenarios_name_the_key(tmp_path, text, key):
+    with pytest.raises(InputError, match=key.replace(".", r"\.")):
+        load_scenario(_write(tmp_path, text))
+
+
+def test_bad_scenario_exits_2_with_one_line(tmp_path, capsys):
+    path = _write(tmp_path, f"[object]\n{MESH}\nfriction = 0.4\n")
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "object.friction" in err[0]
+
+
+def test_missing_scenario_file_exits_2(tmp_path, capsys):
+    assert main(["run", str(tmp_path / "nope.toml"), "--out", str(tmp_path)]) == 2
+    assert "no such scenario file" in capsys.readouterr().err
