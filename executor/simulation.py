@@ -23,6 +23,7 @@ at the end of the squeeze by less than 1 cm and 10 deg.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,6 +40,7 @@ from executor.sim_object import (
     MassProperties,
     create_object_body,
     pose_from_pybullet,
+    redirected_output,
 )
 from executor.torques import hand_torques
 
@@ -157,7 +159,8 @@ class _Run:
     """One simulation: the PyBullet client, the bodies and the per-step bookkeeping."""
 
     def __init__(self, hand: Hand, grasp: GraspToExecute, settings: SimSettings, out_dir, cache):
-        import pybullet as p
+        with redirected_output(Path(os.devnull)):  # its "pybullet build time" line
+            import pybullet as p
 
         self.p, self.hand, self.grasp, self.settings = p, hand, grasp, settings
         self.client = p.connect(p.DIRECT)
