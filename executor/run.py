@@ -88,11 +88,11 @@ def reach_with_swaps(hand, plan, pose_values):
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
-    from executor.cli.reach import document as reach_document
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
     from executor.hand import default_hand, load_hand
     from executor.reach import parse_plan
+    from executor.reach_report import document as reach_document
     from executor.sim_object import WOOD_DENSITY, mass_properties
     from executor.simulation import GraspToExecute, simulate
     from executor.torques import grasp_torques

@@ -1,0 +1,66 @@
+"""The reach JSON document (schema 1, docs/hand.md) of chosen and tried grasp reports."""
+
+from __future__ import annotations
+
+import math
+
+
+def _summary(report) -> dict:
+    if report.errors is None:
+        return {"iterations": 0, "seconds": report.seconds}
+    return {
+        "max_error_mm": float(report.errors.max() * 1e3),
+        "pad_angles_deg": [math.degrees(a) for a in report.pad_angles],
+        "joint_margins_deg": {k: math.degrees(v) for k, v in report.joint_margins.items()},
+        "collisions": [c.as_dict() for c in report.collisions],
+        "iterations": report.iterations,
+        "seconds": report.seconds,
+        "start": report.start,
+    }
+
+
+def document(hand, chosen, tried) -> dict:
+    """The reach JSON document (schema 1, world frame, metres) of docs/hand.md."""
+    out = {
+        "reachable": chosen is not None,
+        "grasp_index": None,
+        "reason": None,
+        "wrist_pose": None,
+        "joints": {},
+        "fingers": [],
+        "collisions": [],
+        "tried": [
+            {
+                "grasp_index": r.grasp_index,
+                "reachable": r.reachable,
+                "reason": r.reason,
+                "report": _summary(r),
+            }
+            for r in tried
+        ],
+    }
+    if chosen is None:
+        out["reason"] = (
+            "no grasp in the plan" if not tried else f"none of the {len(tried)} grasps is reachable"
+        )
+        return out
+    wrist = hand.wrist_pose(chosen.q)
+    xyzquat = [float(v) for v in hand.configuration(wrist)[:7]]
+    out.update(
+        grasp_index=chosen.grasp_index,
+        wrist_pose={"xyz": xyzquat[:3], "quat_xyzw": xyzquat[3:]},
+        joints=hand.joint_values(chosen.q),
+        fingers=[
+            {
+                "finger": i + 1,
+                "target": chosen.targets.centres[i],
+                "tip": chosen.tips[i],
+                "error_mm": float(chosen.errors[i] * 1e3),
+                "pad_angle_deg": math.degrees(chosen.pad_angles[i]),
+            }
+            for i in range(3)
+        ],
+        collisions=[c.as_dict() for c in chosen.collisions],
+        report=_summary(chosen),
+    )
+    return out
