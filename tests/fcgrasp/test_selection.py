@@ -1,0 +1,313 @@
+"""§3.1 and §3.2 on solids whose answers are worked out by hand, invariance, and a property test."""
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+from scipy.optimize import linprog, minimize
+
+from executor.cli import main
+from fcgrasp import shapes
+from fcgrasp.closure import check_force_closure, contact_wrenches
+from fcgrasp.contacts import construct_contacts
+from fcgrasp.grasp_plane import GraspPlaneError, build_grasp_plane
+from fcgrasp.loading import polyhedron_from_arrays
+from fcgrasp.position import Tolerances, fingers_nested
+from fcgrasp.selection import object_size, select_face_sets
+
+
+def solid(mesh: trimesh.Trimesh, name: str = "test"):
+    return polyhedron_from_arrays(mesh.vertices, mesh.faces, name)
+
+
+def table(sets):
+    """{(finger 1, finger 2, thumb): (type, stage)}."""
+    return {s.ids: (s.kind, s.stage) for s in sets}
+
+
+def test_cube_has_the_six_simple_opposite_parallel_sets():
+    # Faces: 0 (+y inward, at y = -a), 1 (-x), 2 (-y), 3 (+x), 4 bottom (support), 5 top (-z).
+    # mu = 0.3 (alpha = 16.7 deg). Opposite pairs: (0, 2) and (1, 3). Triples with no opposite
+    # pair have three orthogonal normals: sin phi = 1/sqrt(3) (phi = 35.3 deg) > sin alpha.
+    # Each triple {0, 2, x} or {1, 3, x} has exactly one pair: simple opposite-parallel.
+    # Thumb: the closest pairs (dot 0) tie, equal areas -> the lower id; finger 1 is the
+    # thumb's opposite partner.
+    cube = solid(shapes.box(0.05, 0.05, 0.05))
+    assert cube.support_faces == (4,)
+    sets = table(select_face_sets(cube, 0.3))
+    simple = ("simple-opposite-parallel", "accepted")
+    assert sets == {
+        (2, 1, 0): simple,
+        (2, 3, 0): simple,
+        (2, 5, 0): simple,
+        (3, 0, 1): simple,
+        (3, 2, 1): simple,
+        (3, 5, 1): simple,
+    }
+
+
+@pytest.mark.parametrize("mu, with_top", [(0.4, False), (0.6, True)])
+def test_triangular_prism_side_faces_and_top(mu, with_top):
+    # Side faces 0, 1, 2 have horizontal normals 120 degrees apart: phi = 0 and they span the
+    # plane: non-parallel. Two sides and the top (normal -z): the tip plane is 2x - z = 1 in
+    # the vertical plane of symmetry, so sin phi = 1/sqrt(5), phi = 26.57 deg = atan(0.5):
+    # rejected with mu = 0.4, passed with mu = 0.6. Thumb of {a, b, top}: the pairs (a, top)
+    # and (b, top) tie (dot 0), equal areas -> thumb = the lower side id; finger 1 = the other
+    # side (more opposed to the thumb), finger 2 = the top.
+    prism = solid(shapes.prism(shapes.regular_polygon(3, 0.04), 0.06))
+    sets = select_face_sets(prism, mu)
+    expected = {(1, 2, 0)}
+    if with_top:
+        expected |= {(1, 4, 0), (2, 4, 0), (2, 4, 1)}
+    assert {s.ids for s in sets} == expected
+    assert all(s.kind == "non-parallel" for s in sets)
+    sides = next(s for s in sets if s.ids == (1, 2, 0))
+    assert sides.stage == "accepted"
+    assert sides.phi == pytest.approx(0.0, abs=1e-9)
+    for s in sets:
+        if 4 in s.ids:
+            assert np.sin(s.phi) == pytest.approx(1 / np.sqrt(5), abs=1e-9)
+
+
+def test_wedge_sets():
+    # Wedge 8 x 6 x 4 cm: faces 0 bottom (support), 1 slope (inward (-1, 0, -2)/sqrt 5),
+    # 2 back (+x), 3 and 4 the triangular sides (+y, -y). mu = 0.5. The only opposite pair is
+    # (3, 4): {3, 4, 1} and {3, 4, 2} are simple; the thumb ties (dot 0) go to the lower id 3.
+    # {1, 2, 3}: no opposite pair, tip plane far from the origin (sin phi = 0.58 > 0.447).
+    wedge = solid(shapes.wedge(0.08, 0.06, 0.04))
+    sets = table(select_face_sets(wedge, 0.5))
+    assert sets == {
+        (4, 1, 3): ("simple-opposite-parallel", "accepted"),
+        (4, 2, 3): ("simple-opposite-parallel", "accepted"),
+    }
+
+
+def test_regular_tetrahedron_side_faces_pass_at_mu_036():
+    # Inward normals of the side faces point 19.47 deg below the horizontal: their tips span
+    # the plane z = -1/3, sin phi = 1/3, phi = 19.47 deg < atan(0.36) = 19.80 deg.
+    tetrahedron = solid(shapes.regular_tetrahedron(0.08))
+    sets = select_face_sets(tetrahedron, 0.36)
+    assert len(sets) == 1
+    (only,) = sets
+    assert set(only.ids) == {1, 2, 3}
+    assert only.kind == "non-parallel"
+    assert np.degrees(only.phi) == pytest.approx(19.4712, abs=1e-3)
+    assert select_face_sets(tetrahedron, 0.30) == []
+
+
+def test_cli_plan_exits_1_without_a_set(tmp_path, capsys):
+    path = tmp_path / "tetrahedron.stl"
+    shapes.regular_tetrahedron(0.08).export(path)
+    assert main(["plan", str(path), "--mu", "0.30"]) == 1
+    assert "no set of faces allows a force-closure grasp with mu = 0.30" in capsys.readouterr().out
+
+
+def test_nested_finger_projections_are_excluded():
+    # L extrusion: thumb on face 1 (x = 0.08, y in [0, 0.03]); seen along x, finger face 2
+    # (the step y = 0.03, x in [0.03, 0.08]) projects on the segment y = 0.03 inside finger
+    # face 5 (x = 0, y in [0, 0.08]): A^s_2 inside A^s_1. Face 3 (x = 0.03, y in [0.03, 0.08])
+    # and face 1 (y in [0, 0.03]) project side by side: not nested.
+    outline = np.array([[0, 0], [0.08, 0], [0.08, 0.03], [0.03, 0.03], [0.03, 0.08], [0, 0.08]])
+    l_shape = solid(shapes.prism(outline, 0.04))
+    tol = Tolerances.for_size(0.08)
+    faces = l_shape.faces
+    assert fingers_nested((faces[5], faces[2], faces[1]), tol) == "3.1: A^s_2 inside A^s_1"
+    assert fingers_nested((faces[2], faces[5], faces[1]), tol) == "3.1: A^s_1 inside A^s_2"
+    assert fingers_nested((faces[1], faces[3], faces[5]), tol) is None
+    sets = table(select_face_sets(l_shape, 0.5))
+    assert sets[(1, 3, 5)] == ("double-opposite-parallel", "accepted")
+    assert sets[(2, 4, 0)] == ("double-opposite-parallel", "accepted")
+
+
+def irregular_prism():
+    outline = np.array([[0.0, 0.0], [0.07, -0.005], [0.085, 0.03], [0.05, 0.06], [0.005, 0.045]])
+    return shapes.prism(outline, 0.045)
+
+
+def canonical(polyhedron, sets):
+    """Sets keyed by the rounded centroids of their faces, with type and stage."""
+
+    def key(face_id):
+        return tuple(np.round(polyhedron.faces[face_id].centroid, 6))
+
+    return {tuple(key(i) for i in s.ids): (s.kind, s.stage) for s in sets}
+
+
+def test_same_sets_after_rigid_motion_about_the_vertical():
+    mesh = irregular_prism()
+    base = solid(mesh)
+    rotation = trimesh.transformations.rotation_matrix(0.7, [0, 0, 1])
+    rotation[:3, 3] = [0.3, -0.2, 0.1]
+    moved_mesh = mesh.copy()
+    moved_mesh.apply_transform(rotation)
+    moved = solid(moved_mesh)
+    before = canonical(base, select_face_sets(base, 0.4))
+
+    def back(face_id):
+        centroid = moved.faces[face_id].centroid
+        return tuple(np.round((np.linalg.inv(rotation) @ [*centroid, 1])[:3], 6))
+
+    after = {tuple(back(i) for i in s.ids): (s.kind, s.stage) for s in select_face_sets(moved, 0.4)}
+    assert before and after == before
+
+
+def test_same_sets_after_a_general_rotation_with_the_support_face_kept():
+    mesh = irregular_prism()
+    base = solid(mesh)
+    transform = trimesh.transformations.euler_matrix(0.4, -0.9, 1.3)
+    moved_mesh = mesh.copy()
+    moved_mesh.apply_transform(transform)
+    moved = solid(moved_mesh)
+    bottom = next(
+        f.id for f in moved.faces if np.allclose(transform[:3, :3].T @ f.normal, [0, 0, 1])
+    )
+    moved = moved.with_support_faces([bottom])
+
+    def back(face_id):
+        return tuple(np.round(transform[:3, :3].T @ moved.faces[face_id].centroid, 6))
+
+    before = canonical(base, select_face_sets(base, 0.4))
+    after = {tuple(back(i) for i in s.ids): (s.kind, s.stage) for s in select_face_sets(moved, 0.4)}
+    assert before and after == before
+
+
+def test_same_sets_after_renumbering_the_faces():
+    mesh = irregular_prism()
+    base = solid(mesh)
+    order = np.random.default_rng(3).permutation(len(mesh.faces))
+    shuffled = solid(trimesh.Trimesh(mesh.vertices, mesh.faces[order], process=False))
+    assert [f.id for f in shuffled.faces] == list(range(len(base.faces)))
+    assert canonical(shuffled, select_face_sets(shuffled, 0.4)) == canonical(
+        base, select_face_sets(base, 0.4)
+    )
+
+
+def random_convex_solid(seed: int, count: int):
+    points = np.random.default_rng(seed).normal(size=(count, 3))
+    points = 0.03 * points / np.linalg.norm(points, axis=1, keepdims=True)
+    hull = trimesh.convex.convex_hull(points)
+    hull.vertices -= [0, 0, hull.vertices[:, 2].min()]
+    return solid(hull, f"hull-{seed}")
+
+
+def sample_face_points(face, count, rng):
+    """Uniform points on a face's triangles."""
+    areas = 0.5 * np.linalg.norm(
+        np.cross(
+            face.triangles[:, 1] - face.triangles[:, 0], face.triangles[:, 2] - face.triangles[:, 0]
+        ),
+        axis=1,
+    )
+    chosen = face.triangles[rng.choice(len(areas), size=count, p=areas / areas.sum())]
+    r1, r2 = rng.random((2, count))
+    flip = r1 + r2 > 1
+    r1[flip], r2[flip] = 1 - r1[flip], 1 - r2[flip]
+    return (
+        chosen[:, 0]
+        + r1[:, None] * (chosen[:, 1] - chosen[:, 0])
+        + r2[:, None] * (chosen[:, 2] - chosen[:, 0])
+    )
+
+
+def closure_margin(wrenches: np.ndarray) -> float:
+    """LP margin: max t s.t. W^T λ = 0, Σλ = 1, λ_i >= t (t > 0 iff the origin is interior)."""
+    k = len(wrenches)
+    cost = np.zeros(k + 1)
+    cost[-1] = -1.0
+    a_eq = np.zeros((7, k + 1))
+    a_eq[:6, :k] = wrenches.T
+    a_eq[6, :k] = 1.0
+    b_eq = np.zeros(7)
+    b_eq[6] = 1.0
+    a_ub = np.hstack([-np.eye(k), np.ones((k, 1))])
+    result = linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=np.zeros(k),
+        A_eq=a_eq,
+        b_eq=b_eq,
+        bounds=[(None, None)] * (k + 1),
+        method="highs",
+    )
+    return -result.fun if result.status == 0 else -1.0
+
+
+def admits_closure(polyhedron, face_set, mu, rng, samples=100, starts=4) -> bool:
+    """Search contact triples on the set's faces for one that passes the closure test.
+
+    First the planner's own §4 contacts (points on the faces like any other), then uniform
+    samples; then, as uniform sampling needs many triples when the closure
+    region is small, a Nelder-Mead ascent of the LP margin over barycentric coordinates.
+    """
+    faces, normals = face_set.faces, np.array([f.normal for f in face_set.faces])
+    com, rho = polyhedron.center_of_mass, polyhedron.torque_scale
+
+    def closes(points):
+        return check_force_closure(points, normals, mu, com, rho, cone_edges=16).force_closure
+
+    # The cheapest witness: the contacts of §4 for this set, when they can be built.
+    tol = Tolerances.for_size(object_size(polyhedron))
+    try:
+        plane = build_grasp_plane(face_set, polyhedron, mu, 0.0, tol)
+        if closes(construct_contacts(plane, face_set.kind, tol).points):
+            return True
+    except GraspPlaneError:
+        pass
+    drawn = [sample_face_points(face, samples, rng) for face in faces]
+    if any(closes(np.array([d[k] for d in drawn])) for k in range(samples)):
+        return True
+
+    def points_of(x):
+        points = []
+        for face, (a, b, c) in zip(faces, x.reshape(3, 3), strict=True):
+            triangle = face.triangles[int(abs(c) * len(face.triangles)) % len(face.triangles)]
+            u, v = 1 / (1 + np.exp(-np.clip([a, b], -50, 50)))
+            u, v = (1 - u, 1 - v) if u + v > 1 else (u, v)
+            points.append(
+                triangle[0] + u * (triangle[1] - triangle[0]) + v * (triangle[2] - triangle[0])
+            )
+        return np.array(points)
+
+    def objective(x):
+        return -closure_margin(contact_wrenches(points_of(x), normals, mu, com, rho, 16))
+
+    for _ in range(starts):
+        result = minimize(
+            objective,
+            rng.normal(size=9),
+            method="Nelder-Mead",
+            options={"maxiter": 300, "fatol": 1e-9},
+        )
+        if result.fun < 0 and closes(points_of(result.x)):
+            return True
+    return False
+
+
+@settings(
+    max_examples=4,
+    deadline=None,
+    derandomize=True,
+    phases=[Phase.explicit, Phase.generate],
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(st.integers(0, 10_000), st.integers(5, 7), st.sampled_from([0.4, 0.6, 0.8]))
+def test_accepted_sets_admit_force_closure_contacts(seed, count, mu):
+    # The search is bounded (the §4 contacts, 100 uniform triples, 4 local searches), and the
+    # closure region of an accepted set can be tiny: it shrinks to nothing as phi nears
+    # alpha = atan mu, and the heuristic's position tests use the normals' lines, not the
+    # cones'. So the property is a rate: at least 3/4 of the accepted sets with phi < alpha - 2
+    # degrees show a witness. docs/planner.md lists sets that needed a far larger search (seed
+    # 0, 5 points, mu 0.4: set (4, 0, 2), phi = 16.7 deg: 3,000 samples and 40 local searches).
+    polyhedron = random_convex_solid(seed, count)
+    rng = np.random.default_rng(seed)
+    alpha = np.arctan(mu)
+    eligible = [
+        face_set
+        for face_set in select_face_sets(polyhedron, mu)
+        if face_set.accepted and face_set.phi < alpha - np.radians(2)
+    ]
+    witnessed = [admits_closure(polyhedron, face_set, mu, rng) for face_set in eligible]
+    assert sum(witnessed) >= 0.75 * len(witnessed), [
+        s.ids for s, ok in zip(eligible, witnessed, strict=True) if not ok
+    ]
