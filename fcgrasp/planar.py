@@ -12,6 +12,8 @@ bounded shapely geometry.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import shapely
 from shapely.geometry import LineString, MultiPoint, Point, Polygon
@@ -20,9 +22,9 @@ from shapely.geometry.base import BaseGeometry
 
 def perpendicular(direction: np.ndarray) -> np.ndarray:
     """The unit vector a quarter turn counter-clockwise from ``direction``."""
-    d = np.asarray(direction, dtype=float)
-    d = d / np.linalg.norm(d)
-    return np.array([-d[1], d[0]])
+    x, y = float(direction[0]), float(direction[1])
+    length = math.hypot(x, y)
+    return np.array([-y / length, x / length])
 
 
 def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: float = 0.0):
@@ -47,14 +49,19 @@ def extent(geometry: BaseGeometry, axis: np.ndarray) -> tuple[float, float]:
 
 def band(lo: float, hi: float, axis: np.ndarray, center: np.ndarray, radius: float) -> Polygon:
     """The region lo <= q · axis <= hi (axis a unit vector), clipped around ``center``."""
-    axis = np.asarray(axis, dtype=float)
-    along = perpendicular(axis)
-    base = np.asarray(center, dtype=float) - (center @ axis) * axis
+    ax, ay = float(axis[0]), float(axis[1])
+    cx, cy = float(center[0]), float(center[1])
+    if ax == 0.0 and ay == 1.0:  # the common case: a band of Π_s's y coordinate
+        return shapely.box(cx - radius, lo, cx + radius, hi)
+    along = ax * cy - ay * cx  # centre's coordinate along (-ay, ax)
     corners = [
-        base + lo * axis - radius * along,
-        base + hi * axis - radius * along,
-        base + hi * axis + radius * along,
-        base + lo * axis + radius * along,
+        (t * ax - s * ay, t * ay + s * ax)
+        for t, s in (
+            (lo, along - radius),
+            (hi, along - radius),
+            (hi, along + radius),
+            (lo, along + radius),
+        )
     ]
     return Polygon(corners)
 
