@@ -1,0 +1,236 @@
+"""The heuristic planner against a uniform-sampling planner: ``python benchmarks/bench_planner.py``.
+
+The baseline samples contact triples as sampling grasp planners do: three
+points drawn independently and uniformly by area over the contactable faces
+(support faces excluded), each triple checked by the same independent
+closure test as the heuristic's grasps (:func:`fcgrasp.closure.check_force_closure`,
+same μ, cone edges m and torque scale ρ), one triple at a time, seeded.
+
+For every shipped object (``scenarios/objects/*.stl|obj|ply|off``, μ = 0.5)
+and the paper's example (``scenarios/objects/paper_example.obj``, μ = 0.36, or,
+while that file is not shipped, a stand-in: a regular heptagonal prism of
+32 cm² section and 4 cm height, the paper's 9 faces), the table gives:
+
+- ``heuristic (ms)``: :func:`fcgrasp.planner.plan` with ``top_k=1`` on a freshly
+  loaded polyhedron (face polygon cache cleared), median of ``--repeats`` runs
+  and of one more run after each sampler seed (interleaved, so that the
+  machine's changing load affects both sides of the ratio alike);
+- ``ε heur``: the ε of its verified grasp;
+- ``sampler (ms)``: the sampler's time to its first force-closure triple,
+  median over ``--seeds`` seeds (a seed that finds none within
+  ``--max-samples`` counts as that cap's time: the median is then a lower
+  bound, marked ``>``), with the median number of samples drawn;
+- ``ε samp @10x``: the best ε the sampler finds within 10 times the
+  heuristic's time (median over seeds, 0 when none found), and how many
+  seeds found any;
+- ``ratio``: sampler time / heuristic time (target: at least 10);
+- ``closure (ms)``: one closure test on the heuristic's grasp (median of 30),
+  and ``bound``: sampler time / closure time. The heuristic verifies its grasp
+  with that same test, so its time is at least one test and the ratio can
+  never exceed this bound, however fast the rest of the heuristic is.
+
+``--clock cpu`` times with the process's CPU time instead of wall time (less
+sensitive to other jobs on a shared machine). Then, on the paper's example,
+the time of the selection alone (:func:`fcgrasp.selection.select_face_sets`)
+and of the whole plan (targets: both under 20 ms).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fcgrasp import shapes
+from fcgrasp.closure import DEFAULT_CONE_EDGES, check_force_closure
+from fcgrasp.frames import face_polygon
+from fcgrasp.loading import load_polyhedron
+from fcgrasp.planner import plan
+from fcgrasp.polyhedron import Polyhedron
+from fcgrasp.selection import select_face_sets
+
+OBJECTS = Path(__file__).resolve().parents[1] / "scenarios" / "objects"
+PAPER_EXAMPLE = OBJECTS / "paper_example.obj"
+FORMATS = (".stl", ".obj", ".ply", ".off")
+PAPER_TARGET_MS = 20.0
+CLOCK = time.perf_counter
+"""The timer: wall time by default, process CPU time with ``--clock cpu``."""
+RATIO_TARGET = 10.0
+
+
+@dataclass(frozen=True)
+class SamplerRun:
+    """One seeded sampler run: time and samples to the first grasp, best ε in the budget."""
+
+    first_seconds: float
+    first_samples: int
+    found: bool
+    best_epsilon: float
+
+
+class UniformSampler:
+    """Area-uniform contact points on the contactable faces, with their inward normals."""
+
+    def __init__(self, polyhedron: Polyhedron) -> None:
+        faces = polyhedron.contactable_faces
+        self.triangles = np.concatenate([face.triangles for face in faces])
+        self.normals = np.concatenate(
+            [np.repeat(face.normal[None, :], len(face.triangles), axis=0) for face in faces]
+        )
+        edges = np.cross(
+            self.triangles[:, 1] - self.triangles[:, 0], self.triangles[:, 2] - self.triangles[:, 0]
+        )
+        areas = 0.5 * np.linalg.norm(edges, axis=1)
+        self.cumulative = np.cumsum(areas) / areas.sum()
+
+    def draw(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """Three contact points and their normals, uniform by area."""
+        index = np.minimum(
+            np.searchsorted(self.cumulative, rng.random(3)), len(self.cumulative) - 1
+        )
+        r1, r2 = np.sqrt(rng.random(3)), rng.random(3)
+        corners = self.triangles[index]
+        points = (
+            (1 - r1)[:, None] * corners[:, 0]
+            + (r1 * (1 - r2))[:, None] * corners[:, 1]
+            + (r1 * r2)[:, None] * corners[:, 2]
+        )
+        return points, self.normals[index]
+
+
+def run_sampler(
+    polyhedron: Polyhedron, mu: float, seed: int, budget: float, max_samples: int
+) -> SamplerRun:
+    """Sample until the first force-closure triple, then on until ``budget`` seconds."""
+    rng = np.random.default_rng(seed)
+    start = CLOCK()
+    sampler = UniformSampler(polyhedron)
+    com, rho = polyhedron.center_of_mass, polyhedron.torque_scale
+    first_seconds, first_samples, best = None, max_samples, 0.0
+    for count in range(1, max_samples + 1):
+        points, normals = sampler.draw(rng)
+        closure = check_force_closure(points, normals, mu, com, rho, DEFAULT_CONE_EDGES)
+        elapsed = CLOCK() - start
+        if closure.force_closure:
+            if first_seconds is None:
+                first_seconds, first_samples = elapsed, count
+            if elapsed <= budget:
+                best = max(best, closure.epsilon)
+        if first_seconds is not None and elapsed > budget:
+            break
+    found = first_seconds is not None
+    return SamplerRun(first_seconds if found else elapsed, first_samples, found, best)
+
+
+def heuristic_runs(path: Path, mu: float, repeats: int):
+    """(median seconds of plan(top_k=1) on a freshly loaded polyhedron, its first grasp)."""
+    times, grasp = [], None
+    for _ in range(repeats):
+        polyhedron = load_polyhedron(path)
+        face_polygon.cache_clear()
+        start = CLOCK()
+        result = plan(polyhedron, mu, top_k=1)
+        times.append(CLOCK() - start)
+        grasp = result.grasps[0] if result.grasps else None
+    return statistics.median(times), grasp
+
+
+def closure_seconds(polyhedron: Polyhedron, grasp, mu: float, repeats: int = 30) -> float:
+    """Median seconds of one closure test on the grasp's contacts."""
+    times = []
+    for _ in range(repeats):
+        start = CLOCK()
+        check_force_closure(
+            grasp.points, grasp.normals, mu, polyhedron.center_of_mass, polyhedron.torque_scale
+        )
+        times.append(CLOCK() - start)
+    return statistics.median(times)
+
+
+def median_time(work, path: Path, repeats: int) -> float:
+    """Median seconds of ``work(polyhedron)`` on a freshly loaded polyhedron."""
+    times = []
+    for _ in range(repeats):
+        polyhedron = load_polyhedron(path)
+        face_polygon.cache_clear()
+        start = CLOCK()
+        work(polyhedron)
+        times.append(CLOCK() - start)
+    return statistics.median(times)
+
+
+def paper_example(directory: Path) -> tuple[Path, str]:
+    """The paper's example file, or a heptagonal-prism stand-in written to ``directory``."""
+    if PAPER_EXAMPLE.is_file():
+        return PAPER_EXAMPLE, "paper_example"
+    area, sides = 32e-4, 7
+    radius = np.sqrt(2 * area / (sides * np.sin(2 * np.pi / sides)))
+    path = directory / "heptagonal_prism.obj"
+    shapes.prism(shapes.regular_polygon(sides, radius), 0.04).export(path)
+    return path, "heptagonal prism (stand-in)"
+
+
+def main() -> None:
+    """Print the comparison table and the paper-example timings."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7, help="heuristic runs (median)")
+    parser.add_argument("--seeds", type=int, default=15, help="sampler seeds (median)")
+    parser.add_argument("--max-samples", type=int, default=20_000, help="sampler cap per seed")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="timer")
+    args = parser.parse_args()
+    global CLOCK
+    CLOCK = time.perf_counter if args.clock == "wall" else time.process_time
+    print(f"clock: {args.clock} time; medians; sampler budget for ε: 10 x the heuristic's time\n")
+
+    with tempfile.TemporaryDirectory() as scratch:
+        paper_path, paper_name = paper_example(Path(scratch))
+        cases = [(p.stem, p, 0.5) for p in sorted(OBJECTS.iterdir()) if p.suffix in FORMATS]
+        cases = [c for c in cases if c[1] != PAPER_EXAMPLE] + [(paper_name, paper_path, 0.36)]
+        header = (
+            f"{'object':<28} {'mu':>4} {'heuristic (ms)':>14} {'ε heur':>7} {'sampler (ms)':>13} "
+            f"{'samples':>8} {'ε samp @10x':>12} {'found':>6} {'ratio':>7} {'closure (ms)':>12} "
+            f"{'bound':>6}"
+        )
+        print(header)
+        print("-" * len(header))
+        for name, path, mu in cases:
+            first, grasp = heuristic_runs(path, mu, args.repeats)
+            polyhedron = load_polyhedron(path)
+            eps_heur = grasp.closure.epsilon
+            t_closure = closure_seconds(polyhedron, grasp, mu)
+            # Interleave further heuristic runs with the sampler's seeds, so that a change
+            # in the machine's load affects both sides of the ratio alike.
+            heuristic_times, runs = [first], []
+            for seed in range(args.seeds):
+                runs.append(run_sampler(polyhedron, mu, seed, 10 * first, args.max_samples))
+                heuristic_times.append(heuristic_runs(path, mu, 1)[0])
+            t_heur = statistics.median(heuristic_times)
+            t_samp = statistics.median(r.first_seconds for r in runs)
+            capped = sum(not r.found for r in runs) > len(runs) // 2
+            samples = statistics.median(r.first_samples for r in runs)
+            eps_samp = statistics.median(r.best_epsilon for r in runs)
+            found = sum(r.best_epsilon > 0 for r in runs)
+            mark = ">" if capped else ""
+            print(
+                f"{name:<28} {mu:>4} {1e3 * t_heur:>14.1f} {eps_heur:>7.4f} "
+                f"{mark + f'{1e3 * t_samp:.1f}':>13} {samples:>8.0f} {eps_samp:>12.4f} "
+                f"{f'{found}/{len(runs)}':>6} {mark + f'{t_samp / t_heur:.1f}':>7} "
+                f"{1e3 * t_closure:>12.2f} {t_samp / t_closure:>6.1f}"
+            )
+
+        t_select = median_time(lambda p: select_face_sets(p, 0.36), paper_path, args.repeats)
+        t_plan = median_time(lambda p: plan(p, 0.36, top_k=1), paper_path, args.repeats)
+        print(f"\n{paper_name}, mu = 0.36 (median of {args.repeats}, fresh polyhedron each run):")
+        for label, seconds in (("selection (select_face_sets)", t_select), ("whole plan", t_plan)):
+            verdict = "met" if 1e3 * seconds < PAPER_TARGET_MS else "MISSED"
+            target = f"target < {PAPER_TARGET_MS:.0f} ms: {verdict}"
+            print(f"  {label:<30} {1e3 * seconds:7.1f} ms  ({target})")
+
+
+if __name__ == "__main__":
+    main()
