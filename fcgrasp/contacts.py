@@ -12,6 +12,8 @@ Decisions (docs/planner.md):
 * §4.2: a'_1 and a'_2 split the overlap of the two segments' shadows on a_3's
   line at the split that keeps the shorter of the two pieces longest; P_2 is
   sought on a'_2 (the part of a_2 on its own side) rather than on all of a_2.
+  "P_1 = the projection of c_a'1 on a_1" projects along n_1^p, the direction
+  of the strip Ra'_1 that c_a'1 is the centroid of, so P_1 falls in a'_1.
 """
 
 from __future__ import annotations
