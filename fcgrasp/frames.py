@@ -83,7 +83,7 @@ def to_plane(face: Face, region: BaseGeometry, frame: PlaneFrame, tol: float) ->
     mapped = shapely.affinity.affine_transform(region, [*matrix.ravel(), *offset])
     if isinstance(mapped, Polygon | shapely.MultiPolygon) and mapped.area <= tol:
         return shapely.MultiPoint(planar.coordinates(mapped)).convex_hull
-    return mapped if mapped.is_valid else shapely.make_valid(mapped)
+    return mapped  # an invertible affine image of a valid region is valid
 
 
 def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:

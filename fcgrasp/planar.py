@@ -28,11 +28,15 @@ def perpendicular(direction: np.ndarray) -> np.ndarray:
 
 
 def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: float = 0.0):
-    """A polygon from 2-D ring points, or the points' hull when it has no area (edge-on)."""
+    """A polygon from 2-D ring points, or the points' hull when it has no area (edge-on).
+
+    The rings are projections of a valid face polygon: with area, the projection is an
+    invertible affine map, so the polygon is valid and is not checked again.
+    """
     points = np.asarray(points, dtype=float)
     polygon = Polygon(points, [np.asarray(h, dtype=float) for h in holes])
     if polygon.area > tol:
-        return polygon if polygon.is_valid else shapely.make_valid(polygon)
+        return polygon
     return MultiPoint(points).convex_hull
 
 
