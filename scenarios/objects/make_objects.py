@@ -12,6 +12,7 @@ import numpy as np
 import trimesh
 
 from fcgrasp import shapes
+from fcgrasp.paper_example import paper_example_mesh
 
 HERE = Path(__file__).resolve().parent
 
@@ -29,6 +30,7 @@ def shipped_objects() -> dict[str, trimesh.Trimesh]:
         "wedge.off": shapes.wedge(0.08, 0.06, 0.04),
         "tetrahedron.stl": shapes.regular_tetrahedron(0.08),
         "l_extrusion.obj": shapes.prism(L_OUTLINE, 0.04),
+        "paper_example.obj": paper_example_mesh(),
     }
 
 

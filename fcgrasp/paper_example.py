@@ -1,0 +1,170 @@
+"""The 9-face object of the paper's Section 5, reconstructed from its Table 1.
+
+The paper does not give the object's vertices: a prism on a heptagon of 32 cm²
+(face #8 the bottom, #9 the top, #1-#7 the sides), μ = 0.36. The outline below
+was found by ``scenarios/objects/design_paper_example.py`` (docs/paper_example.md):
+seven inward-normal angles that give every Table 1 row its type and thumb,
+then a boundary order and edge lengths (a non-convex outline: a convex one
+cannot remove all the triples Table 1 leaves out) for which the §3.1 rules
+(half-space, nested finger projections) keep exactly Table 1's sets, except
+one: {4,6,7} also passes §3.1 here (simple opposite-parallel, thumb #6), and
+is rejected by §3.2 for the same reason as {2,4,6}, {3,4,6}, {4,5,6}; and
+the top face #9 passes with the three opposite-parallel pairs (unavoidable
+for any prism, against the paper's word) and with #3, #7 (EXTRA_SETS). The
+known typo {1,3,5} (marked simple in Table 1, non-parallel in the text and
+by Table 1's own other rows) is read as non-parallel.
+
+Face ids are the paper's numbers minus one: the side faces #1-#7 are ids 0-6
+although they are not in that order around the heptagon (:data:`ORDER`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+from shapely.geometry import Polygon
+
+from fcgrasp import shapes
+
+MU = 0.36
+"""The friction coefficient of Section 5."""
+
+ORDER = (4, 5, 3, 2, 1, 6, 7)
+"""Paper numbers of the side faces in counter-clockwise order around the outline."""
+
+_OUTLINE_CM = np.array(
+    [
+        [-2.057, 3.903],
+        [-2.057, -0.478],
+        [-3.530, -0.994],
+        [-1.745, -2.807],
+        [1.907, -4.468],
+        [2.401, 2.963],
+        [2.500, 3.272],
+    ]
+)
+"""The outline printed by the design script (cm, rounded to 0.01 mm)."""
+
+OUTLINE = _OUTLINE_CM / 100 * np.sqrt(32.0 / Polygon(_OUTLINE_CM).area)
+"""Heptagon vertices (metres); vertex i starts the edge of paper face ORDER[i]. Area 32 cm²."""
+
+HEIGHT = 0.03
+"""Prism height (metres): Table 2's areas of U_ob^s fit 2.85 cm, raised to a hand's 3 cm."""
+
+NON_PARALLEL, DOUBLE, SIMPLE = (
+    "non-parallel",
+    "double-opposite-parallel",
+    "simple-opposite-parallel",
+)
+
+TABLE_1: tuple[tuple[tuple[int, int, int], str, int], ...] = (
+    ((1, 2, 4), SIMPLE, 1),
+    ((1, 2, 5), NON_PARALLEL, 5),
+    ((1, 2, 7), SIMPLE, 2),
+    ((1, 3, 4), SIMPLE, 1),
+    ((1, 3, 5), SIMPLE, 3),
+    ((1, 3, 7), NON_PARALLEL, 3),
+    ((1, 4, 5), SIMPLE, 1),
+    ((1, 4, 6), DOUBLE, 4),
+    ((1, 4, 7), SIMPLE, 4),
+    ((2, 3, 7), SIMPLE, 7),
+    ((2, 4, 6), SIMPLE, 6),
+    ((2, 4, 7), SIMPLE, 7),
+    ((3, 4, 6), SIMPLE, 6),
+    ((3, 5, 6), NON_PARALLEL, 6),
+    ((3, 6, 7), NON_PARALLEL, 3),
+    ((4, 5, 6), SIMPLE, 6),
+)
+"""Table 1 as printed: (faces as paper numbers, type, thumb A3)."""
+
+TABLE_1_TYPOS = {(1, 3, 5): NON_PARALLEL}
+"""Rows whose printed type contradicts the paper: the type we expect instead."""
+
+EXTRA_SETS = {
+    (4, 6, 7): (SIMPLE, 6),
+    (1, 4, 9): (SIMPLE, 1),
+    (2, 7, 9): (SIMPLE, 7),
+    (4, 6, 9): (SIMPLE, 4),
+    (3, 7, 9): (NON_PARALLEL, 7),
+}
+"""Sets our object passes through §3.1 that Table 1 does not list.
+
+{4,6,7}: §3.2 rejects it (#4 and #6 do not overlap along #6). The sets with
+the top face #9: the paper says #9 passes with no two faces, but with a
+vertical n9 and an opposite-parallel pair the tip plane passes within
+sin α of the origin for any prism (φ < α), so {1,4,9}, {2,7,9}, {4,6,9} are
+unavoidable; {3,7,9} comes from #3 and #7 being 142° apart (under ~138° would
+remove it; the search did not find such an outline keeping Table 1).
+"""
+
+
+def paper_example_mesh(
+    outline: np.ndarray = OUTLINE, order: tuple[int, ...] = ORDER, height: float = HEIGHT
+) -> trimesh.Trimesh:
+    """The prism with face ids = paper numbers − 1: sides #1-#7, bottom #8, top #9.
+
+    ``outline`` is counter-clockwise, its edge i being paper face ``order[i]``;
+    the side triangles of :func:`fcgrasp.shapes.prism` are put in paper order.
+    """
+    mesh = shapes.prism(outline, height)
+    n = len(outline)
+    sides = mesh.faces[: 2 * n].reshape(n, 2, 3)
+    by_number = [sides[order.index(k)] for k in range(1, n + 1)]
+    triangles = np.vstack([np.concatenate(by_number), mesh.faces[2 * n :]])
+    return trimesh.Trimesh(mesh.vertices, triangles, process=False)
+
+
+def table_1_of(
+    mesh: trimesh.Trimesh, mu: float = MU
+) -> dict[tuple[int, int, int], tuple[str, int]]:
+    """§3.1 on ``mesh`` with the project's code: paper triple -> (type, thumb).
+
+    :func:`fcgrasp.orientation.select_by_orientation` (φ, types, thumb,
+    half-space), then the nested-projection exclusion of §3.1
+    (:func:`fcgrasp.position.fingers_nested`) for non-parallel and simple sets.
+    """
+    from fcgrasp import position
+    from fcgrasp.loading import polyhedron_from_arrays
+    from fcgrasp.orientation import TYPE_NAMES, in_front_matrix, select_by_orientation
+    from fcgrasp.selection import HALF_SPACE_TOLERANCE, object_size
+
+    poly = polyhedron_from_arrays(mesh.vertices, mesh.faces)
+    faces = poly.contactable_faces
+    size = object_size(poly)
+    selection = select_by_orientation(
+        faces, mu, in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
+    )
+    tolerances = position.Tolerances.for_size(size)
+    result = {}
+    for f1, f2, thumb, kind in zip(
+        selection.finger1, selection.finger2, selection.thumb, selection.kind, strict=True
+    ):
+        trio = (faces[f1], faces[f2], faces[thumb])
+        name = TYPE_NAMES[kind]
+        if name != DOUBLE and position.fingers_nested(trio, tolerances) is not None:
+            continue
+        triple = tuple(sorted(face.id + 1 for face in trio))
+        result[triple] = (name, faces[thumb].id + 1)
+    return result
+
+
+def compare_with_table_1(mesh: trimesh.Trimesh, mu: float = MU) -> list[str]:
+    """One line per Table 1 row and per extra set: paper vs. ours, and the verdict."""
+    ours = table_1_of(mesh, mu)
+    lines = []
+    for triple, kind, thumb in TABLE_1:
+        got = ours.get(triple)
+        expected = (TABLE_1_TYPOS.get(triple, kind), thumb)
+        verdict = "match" if got == expected else "DIFFERENT"
+        if got == expected and triple in TABLE_1_TYPOS:
+            verdict = f"match (paper prints {kind}: typo)"
+        shown = f"{got[0]}, thumb {got[1]}" if got else "absent"
+        lines.append(f"{_name(triple)}: paper {kind}, thumb {thumb}; ours {shown}: {verdict}")
+    for triple in sorted(set(ours) - {row[0] for row in TABLE_1}):
+        kind, thumb = ours[triple]
+        lines.append(f"{_name(triple)}: paper absent; ours {kind}, thumb {thumb}: EXTRA")
+    return lines
+
+
+def _name(triple: tuple[int, ...]) -> str:
+    return "{" + ",".join(str(k) for k in triple) + "}"
