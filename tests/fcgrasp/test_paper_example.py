@@ -99,3 +99,41 @@ def test_section_5_position_verdicts(poly):
     for triple in ((2, 4, 6), (3, 4, 6), (4, 5, 6), (4, 6, 7)):
         assert verdict[triple] != "accepted"
     assert verdict[(3, 5, 6)] != "accepted"
+
+
+def test_ranking_against_table_3(poly):
+    # The paper's setting: #8 carries the object and #9 "does not fulfil the condition" (for a
+    # prism it cannot be excluded by §3.1, docs/paper_example.md), so both are left out; a
+    # 1 mm security distance keeps the 3.2 mm chamfer #6 usable.
+    from fcgrasp.planner import plan
+
+    result = plan(poly.with_support_faces([7, 8]), paper_example.MU, security_distance=0.001)
+    ranked = [tuple(sorted(i + 1 for i in r.face_set.ids)) for r in result.ranking if r.quality]
+    accepted_side_sets = {
+        (1, 2, 4),
+        (1, 2, 5),
+        (1, 2, 7),
+        (1, 3, 4),
+        (1, 3, 5),
+        (1, 3, 7),
+        (1, 4, 5),
+        (1, 4, 6),
+        (1, 4, 7),
+        (2, 3, 7),
+        (2, 4, 7),
+        (3, 6, 7),
+    }
+    assert set(ranked) == accepted_side_sets  # Table 2's sets, all ranked
+    quality = {tuple(sorted(i + 1 for i in r.face_set.ids)): r.quality for r in result.ranking}
+    # Table 3 ranks {1,3,5} first and {1,4,6} second. On this reconstruction the region
+    # P^p where the three force lines can meet covers 0.8 cm² of {1,3,5}'s Π_p (the paper's
+    # object: 30 cm²), c_m^p lies outside it and q1 = 0 (eq. 2): {1,3,5} ranks last. The
+    # difference is the object's, whose vertices the paper does not give (docs/paper_example.md).
+    assert quality[(1, 3, 5)].q1 == 0.0
+    assert ranked[0] == (1, 3, 7)
+    assert ranked.index((1, 4, 6)) < ranked.index((1, 3, 5))
+    assert result.grasps and tuple(sorted(i + 1 for i in result.grasps[0].face_set.ids)) == (
+        1,
+        3,
+        7,
+    )
