@@ -40,9 +40,10 @@ NON_PARALLEL, DOUBLE_OPPOSITE_PARALLEL, SIMPLE_OPPOSITE_PARALLEL = 0, 1, 2
 TYPE_NAMES = ("non-parallel", "double-opposite-parallel", "simple-opposite-parallel")
 
 COLLINEAR_TIPS = 1e-9
+"""|(n2 − n1) × (n3 − n1)| below this: the three tips lie on a line."""
+
 PHI_MARGIN = 1e-9
 """sin φ must be below sin α by this much: φ = α exactly is the boundary, not inside."""
-"""|(n2 − n1) × (n3 − n1)| below this: the three tips lie on a line."""
 
 
 @dataclass(frozen=True)
