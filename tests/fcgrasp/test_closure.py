@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from scipy.optimize import linprog
+from lp_margin import closure_margin
 
 from fcgrasp.closure import check_force_closure, contact_wrenches
 from fcgrasp.errors import InputError
@@ -14,31 +14,10 @@ RHO = np.sqrt(3) * 0.025  # half-diagonal of a 5 cm cube centred at the origin
 
 
 def origin_strictly_inside_by_lp(wrenches: np.ndarray) -> bool:
-    """Second method: interior iff rank 6 and a vanishing combination with all weights > 0.
-
-    LP: maximise t s.t. W^T λ = 0, Σλ = 1, λ_i >= t.
-    """
+    """Second method: interior iff rank 6 and a vanishing combination with all weights > 0."""
     if np.linalg.matrix_rank(wrenches, tol=1e-10) < 6:
         return False
-    k = len(wrenches)
-    cost = np.zeros(k + 1)
-    cost[-1] = -1.0
-    a_eq = np.zeros((7, k + 1))
-    a_eq[:6, :k] = wrenches.T
-    a_eq[6, :k] = 1.0
-    b_eq = np.zeros(7)
-    b_eq[6] = 1.0
-    a_ub = np.hstack([-np.eye(k), np.ones((k, 1))])
-    result = linprog(
-        cost,
-        A_ub=a_ub,
-        b_ub=np.zeros(k),
-        A_eq=a_eq,
-        b_eq=b_eq,
-        bounds=[(0, None)] * k + [(None, None)],
-        method="highs",
-    )
-    return bool(result.status == 0 and -result.fun > 1e-9)
+    return closure_margin(wrenches) > 1e-9
 
 
 def verdicts(points, normals, mu):

@@ -5,7 +5,8 @@ import pytest
 import trimesh
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
-from scipy.optimize import linprog, minimize
+from lp_margin import closure_margin
+from scipy.optimize import minimize
 
 from executor.cli import main
 from fcgrasp import shapes
@@ -208,29 +209,6 @@ def sample_face_points(face, count, rng):
         + r1[:, None] * (chosen[:, 1] - chosen[:, 0])
         + r2[:, None] * (chosen[:, 2] - chosen[:, 0])
     )
-
-
-def closure_margin(wrenches: np.ndarray) -> float:
-    """LP margin: max t s.t. W^T λ = 0, Σλ = 1, λ_i >= t (t > 0 iff the origin is interior)."""
-    k = len(wrenches)
-    cost = np.zeros(k + 1)
-    cost[-1] = -1.0
-    a_eq = np.zeros((7, k + 1))
-    a_eq[:6, :k] = wrenches.T
-    a_eq[6, :k] = 1.0
-    b_eq = np.zeros(7)
-    b_eq[6] = 1.0
-    a_ub = np.hstack([-np.eye(k), np.ones((k, 1))])
-    result = linprog(
-        cost,
-        A_ub=a_ub,
-        b_ub=np.zeros(k),
-        A_eq=a_eq,
-        b_eq=b_eq,
-        bounds=[(None, None)] * (k + 1),
-        method="highs",
-    )
-    return -result.fun if result.status == 0 else -1.0
 
 
 def admits_closure(polyhedron, face_set, mu, rng, samples=100, starts=4) -> bool:
