@@ -46,11 +46,6 @@ def fingertips(hand: Hand, q: np.ndarray, data: pin.Data | None = None) -> Finge
     return fingertips_from_data(hand, update(hand, q, data))
 
 
-def fingertip_positions(hand: Hand, q: np.ndarray) -> np.ndarray:
-    """The (3, 3) world positions of the fingertip-sphere centres at q."""
-    return fingertips(hand, q).centres
-
-
 def fingertip_jacobians(hand: Hand, q: np.ndarray, data: pin.Data | None = None) -> np.ndarray:
     """The (3, 3, nv) world-frame translational Jacobians of the fingertip centres.
 

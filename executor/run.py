@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -178,8 +178,3 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     timing["total"] = time.perf_counter() - started
     result.update(simulated.as_dict())
     return finish(simulated.reason, "simulate", held=simulated.held)
-
-
-def with_settings(scenario: Scenario, **changes) -> Scenario:
-    """The scenario with some execution settings changed (tests, benchmarks)."""
-    return replace(scenario, settings=replace(scenario.settings, **changes))

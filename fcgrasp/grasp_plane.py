@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString
 from shapely.geometry.base import BaseGeometry
 
 from fcgrasp import planar
@@ -160,8 +160,3 @@ def _section(face, frame: PlaneFrame, height: float, security: float, index: int
     matrix, offset = face_map(face, frame)
     ends = np.asarray(longest.coords) @ matrix.T + offset
     return LineString(ends)
-
-
-def point_on_segment(segment: LineString, point: np.ndarray, tol: float) -> bool:
-    """Does the 2-D point lie on the segment (within ``tol``)?"""
-    return segment.distance(Point(point)) <= tol

@@ -84,43 +84,11 @@ def common_interval(intervals: list[tuple[float, float]], tol: float) -> tuple[f
     return (lo, hi) if hi - lo > tol else None
 
 
-def half_plane(normal: np.ndarray, offset: float, center: np.ndarray, radius: float) -> Polygon:
-    """The region normal · q <= offset, clipped to a square around ``center``."""
-    normal = np.asarray(normal, dtype=float)
-    scale = float(np.linalg.norm(normal))
-    unit = normal / scale
-    distance = offset / scale
-    along = perpendicular(unit)
-    foot = np.asarray(center, dtype=float) + (distance - center @ unit) * unit
-    reach = radius + abs(distance - center @ unit)
-    return Polygon(
-        [
-            foot - reach * along,
-            foot + reach * along,
-            foot + reach * along - 2 * reach * unit,
-            foot - reach * along - 2 * reach * unit,
-        ]
-    )
-
-
 def sweep(geometry: BaseGeometry, direction: np.ndarray, length: float) -> BaseGeometry:
     """The region swept by a convex geometry moved along the ray ``direction`` (unit)."""
     shift = np.asarray(direction, dtype=float) * length
     moved = shapely.affinity.translate(geometry, xoff=shift[0], yoff=shift[1])
     return shapely.union(geometry, moved).convex_hull
-
-
-def convex_half_planes(region: Polygon) -> list[tuple[np.ndarray, float]]:
-    """The half-planes (w, h), w · q <= h, whose intersection is a convex polygon."""
-    ring = np.asarray(shapely.geometry.polygon.orient(region, 1.0).exterior.coords)[:-1]
-    planes = []
-    for start, end in zip(ring, np.roll(ring, -1, axis=0), strict=True):
-        edge = end - start
-        if np.linalg.norm(edge) == 0:
-            continue
-        outward = np.array([edge[1], -edge[0]])
-        planes.append((outward, float(outward @ start)))
-    return planes
 
 
 def line(point: np.ndarray, direction: np.ndarray, radius: float) -> LineString:
