@@ -34,14 +34,19 @@ class PlaneFrame:
     def normal(self) -> np.ndarray:
         return cross(self.x, self.y)
 
+    @cached_property
+    def axes(self) -> np.ndarray:
+        """The (2, 3) matrix of the in-plane axes x and y."""
+        return np.array([self.x, self.y])
+
     def project(self, points: np.ndarray) -> np.ndarray:
         """2-D coordinates of 3-D points (or directions)."""
-        return np.asarray(points, dtype=float) @ np.array([self.x, self.y]).T
+        return np.asarray(points, dtype=float) @ self.axes.T
 
     def lift(self, points_2d: np.ndarray, height: float = 0.0) -> np.ndarray:
         """3-D points of the plane ``normal · p = height`` from 2-D coordinates."""
         points_2d = np.asarray(points_2d, dtype=float)
-        return points_2d @ np.array([self.x, self.y]) + height * self.normal
+        return points_2d @ self.axes + height * self.normal
 
 
 def frame_from_x(x: np.ndarray, normal: np.ndarray) -> PlaneFrame:

@@ -34,9 +34,10 @@ def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: flo
     invertible affine map, so the polygon is valid and is not checked again.
     """
     points = np.asarray(points, dtype=float)
-    polygon = Polygon(points, [np.asarray(h, dtype=float) for h in holes])
-    if polygon.area > tol:
-        return polygon
+    x, y = points[:, 0], points[:, 1]
+    area = 0.5 * abs(float(x @ np.roll(y, -1) - y @ np.roll(x, -1)))
+    if area > tol:
+        return Polygon(points, [np.asarray(h, dtype=float) for h in holes])
     return MultiPoint(points).convex_hull
 
 

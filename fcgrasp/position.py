@@ -92,8 +92,12 @@ def projections(faces: tuple[Face, Face, Face], frame: PlaneFrame, tol: Toleranc
 
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
     """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
-    frame = frame_from_x(np.eye(3)[int(np.argmin(np.abs(faces[2].normal)))], faces[2].normal)
-    a1, a2, _ = projections(faces, frame, tol)
+    return nested_stage(projections(faces, _thumb_plane(faces[2].normal, None), tol), tol)
+
+
+def nested_stage(a_s, tol: Tolerances) -> str | None:
+    """The nesting verdict from the fingers' projections on any plane parallel to A3."""
+    a1, a2 = a_s[0], a_s[1]
     if planar.region_inside(a1, a2, tol.area):
         return "3.1: A^s_1 inside A^s_2"
     if planar.region_inside(a2, a1, tol.area):
@@ -101,19 +105,27 @@ def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | Non
     return None
 
 
+def _thumb_plane(n3: np.ndarray, x: np.ndarray | None) -> PlaneFrame:
+    """Π_s: the plane parallel to A3, with x axis ``x`` (any axis when None)."""
+    return frame_from_x(np.eye(3)[int(np.argmin(np.abs(n3)))] if x is None else x, n3)
+
+
 def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
-    """§3.2 for a set of non-parallel faces, steps 1-6, and F^s."""
+    """§3.1's nesting exclusion, then §3.2 for a set of non-parallel faces, steps 1-6, and F^s."""
     n1, n2, n3 = (face.normal for face in faces)
     n1s, n2s = unit(project_on_plane(n1, n3)), unit(project_on_plane(n2, n3))
     bisector = None if n1s is None or n2s is None else unit(n1s - n2s)
+    frame_s = _thumb_plane(n3, bisector)
+    a_s = projections(faces, frame_s, tol)
+    nested = nested_stage(a_s, tol)
+    if nested is not None:
+        return PositionResult(nested, frame_s, projections=a_s)
     if bisector is None:
         return PositionResult("3.2 non-parallel: n_b^s undefined (n_1^s and -n_2^s opposite)")
-    frame_s = frame_from_x(bisector, n3)
     frame_l = PlaneFrame(x=frame_s.x, y=n3)  # Π_l: contains n_b^s and n3, normal ∥ y of Π_s
     center = frame_s.project(com)
     y_axis = np.array([0.0, 1.0])
     polygons = [face_polygon(face) for face in faces]
-    a_s = projections(faces, frame_s, tol)
 
     # Step 1.1: T^s_123, the common band along n_b^s.
     t_s = planar.common_interval([planar.extent(a, y_axis) for a in a_s], tol.length)
@@ -200,14 +212,17 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
 
 
 def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
-    """§3.2 for a set of simple opposite-parallel faces (A1 opposite A3), and F^s."""
+    """§3.1's nesting exclusion, then §3.2 for a simple opposite-parallel set (A1 opposite A3)."""
     n2, n3 = faces[1].normal, faces[2].normal
     n2s = unit(project_on_plane(n2, n3))
+    frame_s = _thumb_plane(n3, n2s)
+    a1, a2, a3 = a_s = projections(faces, frame_s, tol)
+    nested = nested_stage(a_s, tol)
+    if nested is not None:
+        return PositionResult(nested, frame_s, projections=a_s)
     if n2s is None:
         return PositionResult("3.2 simple: n_2^s undefined (n_2 parallel to n_3)")
-    frame_s = frame_from_x(n2s, n3)
     center = frame_s.project(com)
-    a1, a2, a3 = a_s = projections(faces, frame_s, tol)
     a13 = a1.intersection(a3)
     if a13.is_empty or a13.area <= tol.area:
         return PositionResult("3.2 simple step 1: A^s_13 empty", frame_s, projections=a_s)

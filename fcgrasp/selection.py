@@ -73,15 +73,13 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
 
 
 def _position_stage(trio, kind: str, phi: float, polyhedron: Polyhedron, tol) -> FaceSet:
-    """The containment exclusion of §3.1, then §3.2 for the set's type."""
-    if kind != "double-opposite-parallel":
-        nested = position.fingers_nested(trio, tol)
-        if nested is not None:
-            return FaceSet(trio, kind, phi, None, nested)
+    """§3.2 for the set's type (non-parallel and simple sets first check §3.1's nesting)."""
     procedure = {
         "non-parallel": position.non_parallel,
         "double-opposite-parallel": position.double_opposite_parallel,
         "simple-opposite-parallel": position.simple_opposite_parallel,
     }[kind]
     result = procedure(trio, polyhedron.center_of_mass, tol)
+    if result.stage.startswith("3.1"):
+        return FaceSet(trio, kind, phi, None, result.stage)
     return FaceSet(trio, kind, phi, result, result.stage)
