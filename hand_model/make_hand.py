@@ -164,65 +164,33 @@ def cylinder(radius: float, length: float) -> str:
 
 
 def digit_xml(prefix: str, base_xyz, yaw: float) -> str:
-    """The four links (base, proximal, distal, tip) and four joints of one digit."""
-    parts = [
-        _joint_xml(
-            f"{prefix}_abd",
-            "palm",
-            f"{prefix}_base",
-            base_xyz,
-            (0, 0, yaw),
-            ABD_LIMIT,
-            EFFORT["abd"],
-        ),
-        _link_xml(
-            f"{prefix}_base",
-            cylinder_inertial(BASE_RADIUS, BASE_LENGTH, BASE_LENGTH / 2),
-            cylinder(BASE_RADIUS, BASE_LENGTH),
-            (0, 0, BASE_LENGTH / 2),
-            "base",
-        ),
-        _joint_xml(
-            f"{prefix}_prox",
-            f"{prefix}_base",
-            f"{prefix}_proximal",
-            (0, 0, BASE_LENGTH),
-            (0, 0, 0),
-            PROX_LIMIT,
-            EFFORT["prox"],
-        ),
-        _link_xml(
-            f"{prefix}_proximal",
-            cylinder_inertial(PROXIMAL_RADIUS, PROXIMAL_LENGTH, PROXIMAL_LENGTH / 2),
-            cylinder(PROXIMAL_RADIUS, PROXIMAL_LENGTH),
-            (0, 0, PROXIMAL_LENGTH / 2),
-            "proximal",
-        ),
-        _joint_xml(
-            f"{prefix}_dist",
-            f"{prefix}_proximal",
-            f"{prefix}_distal",
-            (0, 0, PROXIMAL_LENGTH),
-            (0, 0, 0),
-            DIST_LIMIT,
-            EFFORT["dist"],
-        ),
-        _link_xml(
-            f"{prefix}_distal",
-            cylinder_inertial(DISTAL_RADIUS, DISTAL_LENGTH, DISTAL_LENGTH / 2),
-            cylinder(DISTAL_RADIUS, DISTAL_LENGTH),
-            (0, 0, DISTAL_LENGTH / 2),
-            "distal",
-        ),
-        _joint_xml(
-            f"{prefix}_tip_joint",
-            f"{prefix}_distal",
-            f"{prefix}_tip",
-            (0, 0, DISTAL_LENGTH),
-            (0, 0, 0),
-            None,
-            0.0,
-        ),
+    """The four links (base, proximal, distal, tip) and four joints of one digit.
+
+    Each phalanx hangs from the end of the previous one (the base from the palm).
+    """
+    chain = (
+        ("base", "abd", BASE_RADIUS, BASE_LENGTH, ABD_LIMIT),
+        ("proximal", "prox", PROXIMAL_RADIUS, PROXIMAL_LENGTH, PROX_LIMIT),
+        ("distal", "dist", DISTAL_RADIUS, DISTAL_LENGTH, DIST_LIMIT),
+    )
+    parts = []
+    parent, origin, rpy = "palm", base_xyz, (0, 0, yaw)
+    for link, joint, radius, length, limit in chain:
+        parts += [
+            _joint_xml(
+                f"{prefix}_{joint}", parent, f"{prefix}_{link}", origin, rpy, limit, EFFORT[joint]
+            ),
+            _link_xml(
+                f"{prefix}_{link}",
+                cylinder_inertial(radius, length, length / 2),
+                cylinder(radius, length),
+                (0, 0, length / 2),
+                link,
+            ),
+        ]
+        parent, origin, rpy = f"{prefix}_{link}", (0, 0, length), (0, 0, 0)
+    parts += [
+        _joint_xml(f"{prefix}_tip_joint", parent, f"{prefix}_tip", origin, rpy, None, 0.0),
         _link_xml(
             f"{prefix}_tip",
             sphere_inertial(TIP_RADIUS),
