@@ -63,17 +63,34 @@ def render_picture(
     client: int, path: Path, target: np.ndarray, width: int = 640, height: int = 480
 ) -> Path:
     """A TinyRenderer PNG (headless, CPU) looking at ``target`` from the side and above."""
+    target = np.asarray(target, dtype=float)
+    return capture_png(
+        client,
+        path,
+        eye=target + np.array([0.26, -0.36, 0.20]),
+        target=target,
+        fov=45,
+        far=3.0,
+        light=(0.4, -0.6, 2.0),
+        width=width,
+        height=height,
+    )
+
+
+def capture_png(
+    client: int, path: Path, eye, target, fov: float, far: float, light, width: int, height: int
+) -> Path:
+    """Save what a camera at ``eye`` looking at ``target`` sees (TinyRenderer, z up)."""
     import pybullet as p
     from PIL import Image
 
-    target = np.asarray(target, dtype=float)
     view = p.computeViewMatrix(
-        cameraEyePosition=(target + np.array([0.26, -0.36, 0.20])).tolist(),
-        cameraTargetPosition=target.tolist(),
+        cameraEyePosition=np.asarray(eye, dtype=float).tolist(),
+        cameraTargetPosition=np.asarray(target, dtype=float).tolist(),
         cameraUpVector=[0, 0, 1],
     )
     projection = p.computeProjectionMatrixFOV(
-        fov=45, aspect=width / height, nearVal=0.01, farVal=3.0
+        fov=fov, aspect=width / height, nearVal=0.01, farVal=far
     )
     _, _, rgba, _, _ = p.getCameraImage(
         width,
@@ -81,7 +98,7 @@ def render_picture(
         viewMatrix=view,
         projectionMatrix=projection,
         renderer=p.ER_TINY_RENDERER,
-        lightDirection=[0.4, -0.6, 2.0],
+        lightDirection=list(light),
         shadow=0,
         physicsClientId=client,
     )

@@ -11,8 +11,6 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 URDF = HERE / "urdf" / "fc_hand.urdf"
 POSES = HERE / "urdf" / "fc_hand_poses.json"
@@ -22,7 +20,8 @@ DEFAULT_OUT = HERE.parent / "docs" / "hand.png"
 def render(out: Path, pose: str = "fig1a", width: int = 800, height: int = 600) -> Path:
     """Write a PNG of the hand in the named pose and return its path."""
     import pybullet as p
-    from PIL import Image
+
+    from executor.sim_log import capture_png
 
     values = json.loads(POSES.read_text())["poses"][pose]
     client = p.connect(p.DIRECT)
@@ -32,29 +31,19 @@ def render(out: Path, pose: str = "fig1a", width: int = 800, height: int = 600) 
             name = p.getJointInfo(body, index, physicsClientId=client)[1].decode()
             if name in values:
                 p.resetJointState(body, index, values[name], physicsClientId=client)
-        view = p.computeViewMatrix(
-            cameraEyePosition=[0.10, 0.30, 0.16],
-            cameraTargetPosition=[0.0, 0.0, 0.05],
-            cameraUpVector=[0, 0, 1],
-        )
-        projection = p.computeProjectionMatrixFOV(
-            fov=40, aspect=width / height, nearVal=0.01, farVal=2.0
-        )
-        _, _, rgba, _, _ = p.getCameraImage(
-            width,
-            height,
-            viewMatrix=view,
-            projectionMatrix=projection,
-            renderer=p.ER_TINY_RENDERER,
-            lightDirection=[0.5, 1.0, 2.0],
-            shadow=0,
-            physicsClientId=client,
+        capture_png(
+            client,
+            out,
+            eye=(0.10, 0.30, 0.16),
+            target=(0.0, 0.0, 0.05),
+            fov=40,
+            far=2.0,
+            light=(0.5, 1.0, 2.0),
+            width=width,
+            height=height,
         )
     finally:
         p.disconnect(client)
-    image = np.reshape(np.asarray(rgba, dtype=np.uint8), (height, width, 4))[:, :, :3]
-    out.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(image).save(out)
     return out
 
 
