@@ -21,9 +21,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from shapely.geometry import LineString
 
-from fcgrasp import planar
+from fcgrasp import convex
 from fcgrasp.grasp_plane import GraspPlane, GraspPlaneError
 from fcgrasp.position import Tolerances
 
@@ -65,9 +64,7 @@ def _meeting_point(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict
             continue
         t = (c_i[0] - p_m[0]) / direction[0]
         candidates.append(p_m + t * direction)
-    inside = [
-        c is not None and planar.contains_point(plane.p_region, c, tol.length) for c in candidates
-    ]
+    inside = [c is not None and convex.contains(plane.p_region, c, tol.length) for c in candidates]
     details = {"P_m": p_m, "P_m1": candidates[0], "P_m2": candidates[1]}
     if inside[0] and inside[1]:
         distances = [np.linalg.norm(c - c_i) for c in candidates]
@@ -75,35 +72,44 @@ def _meeting_point(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict
     if inside[0] or inside[1]:
         return candidates[0 if inside[0] else 1], details
     # Neither: the point of Lc^p_1 ∩ P^p closest to a_3.
-    vertical = planar.line(c_i, np.array([0.0, 1.0]), tol.radius)
-    chord = planar.coordinates(vertical.intersection(plane.p_region))
-    if len(chord) == 0:
+    span = convex.chord(plane.p_region, c_i, (0.0, 1.0))
+    if span is None:
         raise GraspPlaneError("4.1: Lc^p_1 misses P^p")
-    a3 = planar.coordinates(plane.segments[2])
+    chord = np.array([c_i + t * np.array([0.0, 1.0]) for t in span])
+    a3 = plane.segments[2]
     return chord[int(np.argmin(np.abs(chord[:, 1] - a3[:, 1].mean())))], details
 
 
-def _line_meets_segment(point, direction, segment: LineString, tol: Tolerances) -> np.ndarray:
-    """Where the line through ``point`` with ``direction`` meets the segment."""
-    crossing = planar.line(point, direction, tol.radius).intersection(segment)
-    hits = planar.coordinates(crossing)
-    if len(hits) == 0:
+def _line_meets_segment(point, direction, segment: np.ndarray, tol: Tolerances) -> np.ndarray:
+    """Where the line through ``point`` with ``direction`` meets the segment (end points).
+
+    A line passing within ``tol.length`` of an end meets the segment there
+    (P_I on a corner of P^p sends its line through an end of a_i). A force
+    line parallel to its segment would run along the face, which a normal
+    projected on Π_p never does; it counts as a miss.
+    """
+    start, end = segment[0], segment[-1]
+    normal = np.array([-direction[1], direction[0]]) / np.hypot(direction[0], direction[1])
+    side_start, side_end = float((start - point) @ normal), float((end - point) @ normal)
+    low, high = min(side_start, side_end), max(side_start, side_end)
+    if side_start == side_end or low > tol.length or high < -tol.length:
         raise GraspPlaneError("4.1: a force line from P_I misses its segment a_i")
-    return hits[int(np.argmin(np.linalg.norm(hits - point, axis=1)))]
+    weight = min(1.0, max(0.0, side_start / (side_start - side_end)))
+    return start + weight * (end - start)
 
 
 def _double(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict]:
     """§4.2: P3 below c_ua, P1 and P2 on opposite sides of L_p3 at equal distances."""
-    segments = [planar.coordinates(s) for s in plane.segments]
+    segments = plane.segments
     trimmed = _separate_shadows(segments[0], segments[1])
     regions = []
     for piece, direction in zip(trimmed, plane.normals[:2], strict=True):
-        strip = planar.strip(LineString(piece), direction, plane.c_ua, tol.radius)
-        region = plane.u_a.intersection(strip) if strip is not None else None
-        if region is None or region.is_empty:
+        strip = convex.strip(piece.tolist(), direction)
+        region = convex.clip_band(plane.u_a, *strip) if strip is not None else []
+        if not region:
             raise GraspPlaneError("4.2: Ra'_i is empty")
         regions.append(region)
-    centres = [planar.centroid(region) for region in regions]
+    centres = [np.array(convex.centroid(region)) for region in regions]
     a3 = segments[2]
     x_lo, x_hi = sorted(a3[:, 0])
     p3 = np.array(
@@ -112,7 +118,7 @@ def _double(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict]:
     far = int(np.argmax([abs(c[0] - p3[0]) for c in centres]))
     near = 1 - far
     d_m = abs(centres[far][0] - p3[0])
-    p_far = _line_meets_segment(centres[far], plane.normals[far], LineString(trimmed[far]), tol)
+    p_far = _line_meets_segment(centres[far], plane.normals[far], trimmed[far], tol)
     side = np.sign(p_far[0] - p3[0]) or 1.0
     target_x = p3[0] - side * d_m
     piece = trimmed[near]

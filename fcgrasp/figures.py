@@ -27,11 +27,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
+from shapely.geometry import LineString
 from shapely.geometry.base import BaseGeometry
 
+from fcgrasp import convex, planar
 from fcgrasp import figure_parts as parts
-from fcgrasp import planar
 from fcgrasp.errors import InputError
+from fcgrasp.position import projections
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -94,7 +96,7 @@ def _draw_pi_s(plan: Plan, grasp: Grasp):
     parts.draw_faces(axes, position.projections, face_set.ids, "s")
     x_axis = np.array([1.0, 0.0])
     if face_set.kind == "simple-opposite-parallel":
-        a13 = regions["A^s_13"]
+        a13 = planar.from_pieces(regions["A^s_13"])
         parts.draw_region(
             axes,
             a13,
@@ -129,7 +131,7 @@ def _draw_pi_s(plan: Plan, grasp: Grasp):
             parts.draw_line(axes, (0.0, value), x_axis, view, label, color="darkorange", lw=1.2)
     parts.draw_region(
         axes,
-        position.f_region,
+        planar.from_convex(position.f_region),
         facecolor="none",
         edgecolor="black",
         hatch="//",
@@ -138,7 +140,7 @@ def _draw_pi_s(plan: Plan, grasp: Grasp):
     )
     com = frame.project(plan.polyhedron.center_of_mass)
     parts.draw_point(axes, com, "$c_m^s$ (centre of mass)", "P", "black")
-    anchor = com if grasp.plane.through_com else planar.centroid(position.f_region)
+    anchor = com if grasp.plane.through_com else np.array(convex.centroid(position.f_region))
     parts.draw_line(
         axes,
         anchor,
@@ -169,15 +171,16 @@ def _draw_pi_l(plan: Plan, grasp: Grasp):
     frame = regions["frame_l"]
     figure, axes = parts.new_axes()
     view = _object_outline(axes, plan, frame, "object's projection")
-    parts.draw_faces(axes, regions["A^l"], face_set.ids, "l")
-    for index, (region, face) in enumerate(zip(regions["A^l"], face_set.faces, strict=True)):
+    a_l = projections(face_set.faces, frame, grasp.face_set.position.tol)
+    parts.draw_faces(axes, a_l, face_set.ids, "l")
+    for index, (region, face) in enumerate(zip(a_l, face_set.faces, strict=True)):
         direction = frame.project(face.normal)
         parts.strip_lines(axes, region, direction, view, index, f"strip along $n_{index + 1}^l$")
         start = np.asarray(region.centroid.coords[0])
         parts.arrow(axes, start, direction, view, parts.COLOURS[index], f"$n_{index + 1}^l$")
     parts.draw_region(
         axes,
-        regions["T^l_123"],
+        planar.from_convex(regions["T^l_123"]),
         view,
         facecolor="gold",
         alpha=0.3,
@@ -216,15 +219,14 @@ def _draw_pi_p(plan: Plan, grasp: Grasp):
     outline = (
         section.reshape(-1, 2) if len(section) else plane.frame.project(plan.polyhedron.vertices)
     )
-    view = parts.view_box(np.vstack([outline, *[np.asarray(s.coords) for s in plane.segments]]))
-    parts.draw_region(axes, plane.u_a, facecolor="lightgrey", alpha=0.5, label="$U_a$")
-    parts.draw_region(axes, plane.p_region, facecolor="gold", alpha=0.45, label="$P^p$")
-    parts.draw_region(
-        axes, plane.p_region.boundary, color="darkorange", linewidth=1.2
-    )  # slivers stay visible
+    view = parts.view_box(np.vstack([outline, *plane.segments]))
+    u_a, p_region = planar.from_convex(plane.u_a), planar.from_convex(plane.p_region)
+    parts.draw_region(axes, u_a, facecolor="lightgrey", alpha=0.5, label="$U_a$")
+    parts.draw_region(axes, p_region, facecolor="gold", alpha=0.45, label="$P^p$")
+    parts.draw_region(axes, p_region.boundary, color="darkorange", linewidth=1.2)  # slivers
     for index, segment in enumerate(plane.segments):
         label = f"$a_{index + 1}$ ({parts.ROLES[index]}, face {grasp.face_set.ids[index]})"
-        parts.draw_region(axes, segment, color=parts.COLOURS[index], label=label)
+        parts.draw_region(axes, LineString(segment), color=parts.COLOURS[index], label=label)
     parts.draw_point(axes, plane.c_ua, "$c_{ua}$ (centroid of $U_a$)", "s", "dimgray", "$c_{ua}$")
     parts.draw_point(
         axes, plane.c_ip, "$c_I^p$ (centroid of $P^p$)", "D", "darkorange", "$c_I^p$", (-18, -14)

@@ -11,15 +11,15 @@ whose orthogonal projection falls in that region: :func:`face_preimage`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
-import shapely
-from shapely.geometry import LineString, Polygon
+from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from fcgrasp import planar
+from fcgrasp import convex, planar
 from fcgrasp.polyhedron import Face
 
 
@@ -74,21 +74,78 @@ def face_polygon(face: Face, shrink: float = 0.0) -> Polygon:
     return polygon.buffer(-shrink, join_style="mitre") if shrink > 0 else polygon
 
 
+@lru_cache(maxsize=4096)
+def face_rings(face: Face, shrink: float = 0.0) -> tuple[np.ndarray, ...]:
+    """The boundary rings (closed (n, 2) arrays) of :func:`face_polygon`; () when it is empty."""
+    return tuple(
+        np.asarray(ring.coords)
+        for polygon in getattr(face_polygon(face, shrink), "geoms", [face_polygon(face, shrink)])
+        if not polygon.is_empty
+        for ring in (polygon.exterior, *polygon.interiors)
+    )
+
+
 def face_map(face: Face, frame: PlaneFrame) -> tuple[np.ndarray, np.ndarray]:
     """The affine map (M, t), q = M a + t, from face coordinates a to plane coordinates q."""
     matrix = frame.project(face.frame[:2]).T  # columns: images of the face axes u, v
     return matrix, frame.project(face.centroid)
 
 
-def to_plane(face: Face, region: BaseGeometry, frame: PlaneFrame, tol: float) -> BaseGeometry:
-    """The orthogonal projection on ``frame`` of a region of a face (degenerate-safe)."""
-    if region.is_empty:
-        return region
-    matrix, offset = face_map(face, frame)
-    mapped = shapely.affinity.affine_transform(region, [*matrix.ravel(), *offset])
-    if isinstance(mapped, Polygon | shapely.MultiPolygon) and mapped.area <= tol:
-        return shapely.MultiPoint(planar.coordinates(mapped)).convex_hull
-    return mapped  # an invertible affine image of a valid region is valid
+@dataclass(frozen=True)
+class FaceMap:
+    """The orthogonal projection of a face on a plane, q = M a + t, in plain floats.
+
+    ``a`` are the face's 2-D coordinates (:attr:`Face.frame`), ``q`` the
+    plane's; the :mod:`fcgrasp.convex` kernel applies it to polygons.
+    """
+
+    m00: float
+    m01: float
+    m10: float
+    m11: float
+    t0: float
+    t1: float
+
+    @classmethod
+    def of(cls, face: Face, frame: PlaneFrame) -> FaceMap:
+        (m00, m01), (m10, m11) = face_map(face, frame)[0].tolist()
+        t0, t1 = frame.project(face.centroid).tolist()
+        return cls(m00, m01, m10, m11, t0, t1)
+
+    def apply(self, polygon: convex.Polygon) -> convex.Polygon:
+        """The polygon's image on the plane."""
+        m00, m01, m10, m11, t0, t1 = self.m00, self.m01, self.m10, self.m11, self.t0, self.t1
+        return [(m00 * a + m01 * b + t0, m10 * a + m11 * b + t1) for a, b in polygon]
+
+    def linear(self, axis) -> tuple[tuple[float, float], float]:
+        """(g, b) with ``axis · q = g · a + b``: a plane coordinate as a function on the face."""
+        x, y = float(axis[0]), float(axis[1])
+        return (x * self.m00 + y * self.m10, x * self.m01 + y * self.m11), x * self.t0 + y * self.t1
+
+    @property
+    def determinant(self) -> float:
+        return self.m00 * self.m11 - self.m01 * self.m10
+
+    @property
+    def edge_on(self) -> bool:
+        """Is the face seen edge-on (its projection a segment, the map not invertible)?"""
+        scale = max(abs(self.m00), abs(self.m01), abs(self.m10), abs(self.m11))
+        return abs(self.determinant) <= 1e-9 * scale**2
+
+    def inverse(self) -> FaceMap:
+        """The map back from the plane to the face (not for an edge-on face)."""
+        d = self.determinant
+        i00, i01, i10, i11 = self.m11 / d, -self.m01 / d, -self.m10 / d, self.m00 / d
+        return FaceMap(
+            i00, i01, i10, i11, -(i00 * self.t0 + i01 * self.t1), -(i10 * self.t0 + i11 * self.t1)
+        )
+
+    def widest_axis(self) -> tuple[float, float]:
+        """The unit image direction of the face axis that the map shrinks least (edge-on faces)."""
+        first, second = math.hypot(self.m00, self.m10), math.hypot(self.m01, self.m11)
+        if first >= second:
+            return self.m00 / first, self.m10 / first
+        return self.m01 / second, self.m11 / second
 
 
 def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:
@@ -96,76 +153,3 @@ def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:
     outer = frame.project(face.vertices)
     holes = [frame.project(hole) for hole in face.holes]
     return planar.as_region(outer, holes, tol)
-
-
-def face_preimage(
-    face: Face, region: BaseGeometry, convex_region: Polygon, frame: PlaneFrame, radius: float
-) -> BaseGeometry:
-    """The part of ``region`` (face coordinates) that projects into a convex plane region.
-
-    When the face is not seen edge-on the projection is invertible and the
-    preimage is the region mapped back; edge-on, the face projects on a line
-    and the preimage is the band of face points whose image lies in the
-    chord of that line through the region.
-    """
-    matrix, offset = face_map(face, frame)
-    determinant = float(np.linalg.det(matrix))
-    if abs(determinant) > 1e-9 * float(np.abs(matrix).max()) ** 2:
-        inverse = np.linalg.inv(matrix)
-        shift = -inverse @ offset
-        back = shapely.affinity.affine_transform(convex_region, [*inverse.ravel(), *shift])
-        return region.intersection(back)
-    column = matrix[:, int(np.argmax(np.linalg.norm(matrix, axis=0)))]
-    direction = column / np.linalg.norm(column)
-    chord = convex_region.intersection(planar.line(offset, direction, radius))
-    if chord.is_empty:
-        return Polygon()
-    values = (planar.coordinates(chord) - offset) @ direction
-    return face_band_in_face(region, matrix.T @ direction, (values.min(), values.max()), radius)
-
-
-def face_band(
-    face: Face,
-    region: BaseGeometry,
-    frame: PlaneFrame,
-    axis: np.ndarray,
-    interval: tuple[float, float],
-    radius: float,
-) -> BaseGeometry:
-    """The part of a face region whose projection q satisfies lo <= q · axis <= hi."""
-    matrix, offset = face_map(face, frame)
-    base = float(np.asarray(axis) @ offset)
-    gradient = matrix.T @ np.asarray(axis, dtype=float)
-    return face_band_in_face(region, gradient, (interval[0] - base, interval[1] - base), radius)
-
-
-def face_band_in_face(
-    region: BaseGeometry, gradient: np.ndarray, interval: tuple[float, float], radius: float
-) -> BaseGeometry:
-    """The part of a face region where lo <= gradient · a <= hi (face coordinates a)."""
-    lo, hi = interval
-    scale = float(np.linalg.norm(gradient))
-    if scale <= 1e-12:
-        return region if lo <= 0 <= hi else Polygon()
-    axis = gradient / scale
-    return region.intersection(planar.band(lo / scale, hi / scale, axis, np.zeros(2), radius))
-
-
-def face_line(
-    face: Face,
-    region: BaseGeometry,
-    frame: PlaneFrame,
-    point: np.ndarray,
-    direction: np.ndarray,
-    radius: float,
-) -> BaseGeometry:
-    """The part of a face region whose projection lies on a line of the plane."""
-    matrix, offset = face_map(face, frame)
-    normal = planar.perpendicular(direction)
-    g = normal @ matrix
-    value = float(normal @ (np.asarray(point) - offset))
-    if np.linalg.norm(g) <= 1e-12:
-        return region if abs(value) <= 1e-12 else LineString()
-    foot = g * value / (g @ g)
-    along = np.array([-g[1], g[0]]) / np.linalg.norm(g)
-    return region.intersection(LineString([foot - radius * along, foot + radius * along]))

@@ -28,12 +28,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
-from shapely.geometry import LineString
-from shapely.geometry.base import BaseGeometry
 
-from fcgrasp import planar
-from fcgrasp.frames import PlaneFrame, face_map, face_polygon
+from fcgrasp import convex, planar
+from fcgrasp.frames import PlaneFrame, face_map, face_rings
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.position import Tolerances
 from fcgrasp.selection import FaceSet
@@ -48,16 +45,20 @@ class GraspPlaneError(Exception):
 
 @dataclass(frozen=True, eq=False)
 class GraspPlane:
-    """Π_p with the paper's entities, all 2-D in :attr:`frame` except the 3-D anchors."""
+    """Π_p with the paper's entities, all 2-D in :attr:`frame` except the 3-D anchors.
+
+    ``segments`` are the a_i as (2, 2) arrays of end points; ``u_a`` and
+    ``p_region`` are convex polygons (:mod:`fcgrasp.convex`).
+    """
 
     frame: PlaneFrame
     height: float
     through_com: bool
-    segments: tuple[LineString, LineString, LineString]
+    segments: tuple[np.ndarray, np.ndarray, np.ndarray]
     normals: np.ndarray
-    u_a: BaseGeometry
+    u_a: convex.Polygon
     c_ua: np.ndarray
-    p_region: BaseGeometry
+    p_region: convex.Polygon
     c_ip: np.ndarray
     orientation: str = ORTHOGONAL_TO_A3
 
@@ -74,11 +75,12 @@ def build_grasp_plane(
     frame_s = result.frame_s
     n3 = face_set.faces[2].normal
     com_s = frame_s.project(polyhedron.center_of_mass)
-    through_com = planar.contains_point(result.f_region, com_s, tol.length)
+    through_com = convex.contains(result.f_region, com_s, tol.length)
     if through_com:
         anchor = polyhedron.center_of_mass
     else:
-        anchor = frame_s.lift(planar.centroid(result.f_region), polyhedron.center_of_mass @ n3)
+        centre = np.array(convex.centroid(result.f_region))
+        anchor = frame_s.lift(centre, polyhedron.center_of_mass @ n3)
     frame, orientation = _plane_frame(face_set, frame_s.x, mu)
     height = float(frame.normal @ anchor)
 
@@ -89,21 +91,19 @@ def build_grasp_plane(
     normals = np.array([frame.project(face.normal) for face in face_set.faces])
     if (np.linalg.norm(normals, axis=1) < 1e-9).any():
         raise GraspPlaneError("3.3: a face normal is orthogonal to Π_p (n_i^p = 0)")
-    u_a = shapely.union_all(segments).convex_hull
-    if u_a.area <= tol.area:
+    u_a = convex.hull(convex.from_array(np.vstack(segments)))
+    if convex.area(u_a) <= tol.area:
         raise GraspPlaneError("3.3: U_a has no area (the segments a_i are collinear)")
-    c_ua = planar.centroid(u_a)
+    c_ua = np.array(convex.centroid(u_a))
 
-    center = planar.centroid(u_a)
+    strips = zip(segments, normals, strict=True)
     if face_set.kind == "double-opposite-parallel":
-        strip = planar.strip(segments[2], normals[2], center, tol.radius)
-        p_region = u_a.intersection(strip) if strip is not None else shapely.Polygon()
-    else:
-        p_region = u_a
-        for segment, direction in zip(segments, normals, strict=True):
-            strip = planar.strip(segment, direction, center, tol.radius)
-            p_region = p_region.intersection(strip) if strip is not None else shapely.Polygon()
-    if p_region.is_empty or p_region.area <= tol.area:
+        strips = [(segments[2], normals[2])]
+    p_region = u_a
+    for segment, direction in strips:
+        strip = convex.strip(segment.tolist(), direction)
+        p_region = convex.clip_band(p_region, *strip) if strip is not None else []
+    if not p_region or convex.area(p_region) <= tol.area:
         raise GraspPlaneError("3.3: P^p empty (the force lines cannot meet in Π_p)")
     return GraspPlane(
         frame=frame,
@@ -114,7 +114,7 @@ def build_grasp_plane(
         u_a=u_a,
         c_ua=c_ua,
         p_region=p_region,
-        c_ip=planar.centroid(p_region),
+        c_ip=np.array(convex.centroid(p_region)),
         orientation=orientation,
     )
 
@@ -139,8 +139,8 @@ def _plane_frame(face_set: FaceSet, e_direction: np.ndarray, mu: float):
 
 def _section(face, frame: PlaneFrame, height: float, security: float, index: int, tol):
     """a_i: the longest piece of Π_p ∩ (A_i shrunk by the security distance), in Π_p coords."""
-    polygon = face_polygon(face, security)
-    if polygon.is_empty:
+    rings = face_rings(face, security)
+    if not rings:
         raise GraspPlaneError(
             f"4: face {face.id} is narrower than twice the security distance ({security} m)"
         )
@@ -151,12 +151,9 @@ def _section(face, frame: PlaneFrame, height: float, security: float, index: int
     value = height - float(frame.normal @ face.centroid)
     foot = g * value / (g @ g)
     along = np.array([-g[1], g[0]]) / np.linalg.norm(g)
-    cut = polygon.intersection(LineString([foot - tol.radius * along, foot + tol.radius * along]))
-    pieces = [piece for piece in getattr(cut, "geoms", [cut]) if isinstance(piece, LineString)]
-    pieces = [piece for piece in pieces if piece.length > tol.length]
+    pieces = [(lo, hi) for lo, hi in planar.line_pieces(rings, foot, along) if hi - lo > tol.length]
     if not pieces:
         raise GraspPlaneError(f"3.3: a_{index + 1} = Π_p ∩ A_{index + 1} is empty (face {face.id})")
-    longest = max(pieces, key=lambda piece: piece.length)
+    lo, hi = max(pieces, key=lambda piece: piece[1] - piece[0])
     matrix, offset = face_map(face, frame)
-    ends = np.asarray(longest.coords) @ matrix.T + offset
-    return LineString(ends)
+    return np.array([foot + lo * along, foot + hi * along]) @ matrix.T + offset

@@ -41,6 +41,16 @@ def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: flo
     return MultiPoint(points).convex_hull
 
 
+def from_convex(polygon) -> BaseGeometry:
+    """A shapely geometry from a :mod:`fcgrasp.convex` polygon (a segment or point if flat)."""
+    return MultiPoint(polygon).convex_hull
+
+
+def from_pieces(pieces) -> BaseGeometry:
+    """The union of convex pieces as one shapely geometry."""
+    return shapely.union_all([from_convex(piece) for piece in pieces])
+
+
 def coordinates(geometry: BaseGeometry) -> np.ndarray:
     """All vertex coordinates of a geometry, as an (n, 2) array."""
     return shapely.get_coordinates(geometry)
@@ -134,3 +144,24 @@ def region_inside(inner: BaseGeometry, outer: BaseGeometry, area_tol: float) -> 
     if inner.area > area_tol:
         return inner.difference(outer).area <= area_tol
     return inner.within(outer)
+
+
+def line_pieces(rings, point: np.ndarray, direction: np.ndarray) -> list[tuple[float, float]]:
+    """The intervals of t where ``point + t direction`` (unit) lies inside a polygonal region.
+
+    ``rings`` are the closed boundary rings of disjoint polygons with holes
+    (any orientation): the line crosses the boundary at the sorted crossings,
+    and the even-odd rule pairs them into inside intervals. A vertex on the
+    line counts as being on its negative side, so it is crossed once or not.
+    """
+    normal = np.array([-direction[1], direction[0]])
+    crossings = []
+    for ring in rings:
+        side = (ring - point) @ normal
+        above = side > 0
+        edges = np.flatnonzero(above[:-1] != above[1:])
+        start, end = ring[edges], ring[edges + 1]
+        weight = (side[edges] / (side[edges] - side[edges + 1]))[:, None]
+        crossings.append((start + weight * (end - start) - point) @ direction)
+    values = np.sort(np.concatenate(crossings)) if crossings else np.empty(0)
+    return [(float(lo), float(hi)) for lo, hi in zip(values[0::2], values[1::2], strict=True)]

@@ -26,6 +26,9 @@ from fcgrasp.selection import FaceSet, object_size, select_face_sets
 DEFAULT_SECURITY_DISTANCE = 0.005
 """Metres kept between a contact and its face's border (half a fingertip radius)."""
 
+Q_RESOLUTION = 9
+"""Decimal places of Q that rank the sets (Q lies in [0, 1])."""
+
 
 @dataclass(frozen=True, eq=False)
 class Grasp:
@@ -118,7 +121,11 @@ def rank(
     security_distance: float,
     tol: Tolerances,
 ) -> list[RankedSet]:
-    """§3.3 for the accepted sets, best Q first (ties by face ids); unbuildable sets last."""
+    """§3.3 for the accepted sets, best Q first (ties by face ids); unbuildable sets last.
+
+    Q is compared to 1e-9 (:data:`Q_RESOLUTION`), so that sets of equal quality by
+    symmetry (a cube's faces) are ordered by their ids, not by rounding noise.
+    """
     ranked = []
     for face_set in face_sets:
         if not face_set.accepted:
@@ -132,7 +139,11 @@ def rank(
         ranked.append(RankedSet(face_set, quality, plane))
     return sorted(
         ranked,
-        key=lambda r: (r.quality is None, -(r.quality.total if r.quality else 0), r.face_set.ids),
+        key=lambda r: (
+            r.quality is None,
+            -round(r.quality.total if r.quality else 0, Q_RESOLUTION),
+            r.face_set.ids,
+        ),
     )
 
 

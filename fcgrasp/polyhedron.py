@@ -59,6 +59,28 @@ class Face:
         """3-D points of the face plane from coordinates in :attr:`frame`."""
         return self.centroid + np.asarray(points_2d, dtype=float) @ self.frame[:2]
 
+    @cached_property
+    def convex_pieces(self) -> tuple[list[tuple[float, float]], ...]:
+        """The face as convex polygons in :attr:`frame` coordinates (counter-clockwise).
+
+        A convex face without holes is one piece, its outline; any other face
+        is split into its triangles. The planner's region kernel
+        (:mod:`fcgrasp.convex`) works piece by piece.
+        """
+        outline = self.to_2d(self.vertices)
+        edges = np.roll(outline, -1, axis=0) - outline
+        turns = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
+        scale = float(np.abs(edges).max()) ** 2
+        if not self.holes and (turns >= -1e-12 * scale).all():
+            return ([(float(x), float(y)) for x, y in outline],)
+        pieces = []
+        for triangle in self.to_2d(self.triangles.reshape(-1, 3)).reshape(-1, 3, 2):
+            (ax, ay), (bx, by), (cx, cy) = triangle
+            turn = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+            corners = triangle if turn >= 0 else triangle[::-1]
+            pieces.append([(float(x), float(y)) for x, y in corners])
+        return tuple(pieces)
+
 
 @dataclass(frozen=True, eq=False)
 class Polyhedron:

@@ -26,24 +26,18 @@ Decisions where the paper is ambiguous (docs/planner.md):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import shapely
 from shapely.geometry import LineString
-from shapely.geometry.base import BaseGeometry
 
-from fcgrasp import planar
-from fcgrasp.frames import (
-    PlaneFrame,
-    face_band,
-    face_line,
-    face_polygon,
-    face_preimage,
-    frame_from_x,
-    project_face,
-    to_plane,
-)
+from fcgrasp import convex, planar
+from fcgrasp.frames import FaceMap, PlaneFrame, frame_from_x, project_face
 from fcgrasp.polyhedron import Face
+
+Y_AXIS = (0.0, 1.0)
+"""Π_s's y axis: the direction across e_A1A2 along which the bands of §3.2 run."""
 
 
 @dataclass(frozen=True)
@@ -61,17 +55,29 @@ class Tolerances:
 
 @dataclass(frozen=True, eq=False)
 class PositionResult:
-    """The outcome of §3.2 for one set; ``regions`` keeps named 2-D regions for figures."""
+    """The outcome of §3.2 for one set; ``regions`` keeps named 2-D regions for figures.
+
+    ``f_region`` (F^s) is a convex polygon of Π_s (:mod:`fcgrasp.convex`);
+    ``pieces_s`` are the faces' convex pieces projected on Π_s, and
+    :attr:`projections` the projections A_i^s as shapely regions.
+    """
 
     stage: str
+    faces: tuple[Face, Face, Face]
+    tol: Tolerances
     frame_s: PlaneFrame | None = None
-    f_region: BaseGeometry | None = None
-    projections: tuple[BaseGeometry, ...] = ()
+    f_region: convex.Polygon | None = None
+    pieces_s: tuple[list[convex.Polygon], ...] = ()
     regions: dict = field(default_factory=dict)
 
     @property
     def accepted(self) -> bool:
         return self.stage == "accepted"
+
+    @cached_property
+    def projections(self) -> tuple:
+        """A_i^s: the three faces projected on Π_s (shapely; segments when edge-on)."""
+        return projections(self.faces, self.frame_s, self.tol)
 
 
 def unit(vector: np.ndarray) -> np.ndarray | None:
@@ -92,16 +98,23 @@ def projections(faces: tuple[Face, Face, Face], frame: PlaneFrame, tol: Toleranc
 
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
     """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
-    return nested_stage(projections(faces, _thumb_plane(faces[2].normal, None), tol), tol)
+    return nested_stage(faces, _thumb_plane(faces[2].normal, None), tol)
 
 
-def nested_stage(a_s, tol: Tolerances) -> str | None:
-    """The nesting verdict from the fingers' projections on any plane parallel to A3."""
-    a1, a2 = a_s[0], a_s[1]
-    if planar.region_inside(a1, a2, tol.area):
-        return "3.1: A^s_1 inside A^s_2"
-    if planar.region_inside(a2, a1, tol.area):
-        return "3.1: A^s_2 inside A^s_1"
+def nested_stage(faces: tuple[Face, Face, Face], frame: PlaneFrame, tol: Tolerances) -> str | None:
+    """The nesting verdict from the fingers' projections on a plane parallel to A3.
+
+    Only fingers whose projected bounding boxes nest can nest, so the shapely
+    containment test runs for those alone.
+    """
+    boxes = [frame.project(face.vertices) for face in faces[:2]]
+    low, high = [b.min(axis=0) for b in boxes], [b.max(axis=0) for b in boxes]
+    slack = tol.length
+    for inner, outer in ((0, 1), (1, 0)):
+        if (low[inner] >= low[outer] - slack).all() and (high[inner] <= high[outer] + slack).all():
+            a_s = projections(faces, frame, tol)
+            if planar.region_inside(a_s[inner], a_s[outer], tol.area):
+                return f"3.1: A^s_{inner + 1} inside A^s_{outer + 1}"
     return None
 
 
@@ -116,62 +129,182 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     n1s, n2s = unit(project_on_plane(n1, n3)), unit(project_on_plane(n2, n3))
     bisector = None if n1s is None or n2s is None else unit(n1s - n2s)
     frame_s = _thumb_plane(n3, bisector)
-    a_s = projections(faces, frame_s, tol)
-    nested = nested_stage(a_s, tol)
+    verdict = _Verdict(faces, tol, frame_s)
+    nested = nested_stage(faces, frame_s, tol)
     if nested is not None:
-        return PositionResult(nested, frame_s, projections=a_s)
+        return verdict(nested)
     if bisector is None:
-        return PositionResult("3.2 non-parallel: n_b^s undefined (n_1^s and -n_2^s opposite)")
+        return verdict("3.2 non-parallel: n_b^s undefined (n_1^s and -n_2^s opposite)")
     frame_l = PlaneFrame(x=frame_s.x, y=n3)  # Π_l: contains n_b^s and n3, normal ∥ y of Π_s
-    center = frame_s.project(com)
-    y_axis = np.array([0.0, 1.0])
-    polygons = [face_polygon(face) for face in faces]
+    maps_s = [FaceMap.of(face, frame_s) for face in faces]
+    maps_l = [FaceMap.of(face, frame_l) for face in faces]
 
     # Step 1.1: T^s_123, the common band along n_b^s.
-    t_s = planar.common_interval([planar.extent(a, y_axis) for a in a_s], tol.length)
+    heights = [face.vertices @ frame_s.y for face in faces]
+    t_s = planar.common_interval([(h.min(), h.max()) for h in heights], tol.length)
     if t_s is None:
-        return PositionResult("3.2 non-parallel step 1.1: T^s_123 empty", frame_s, projections=a_s)
+        return verdict("3.2 non-parallel step 1.1: T^s_123 empty")
     # Step 1.2: A_is, the faces' parts whose projection lies in T^s.
     a_is = [
-        face_band(face, polygon, frame_s, y_axis, t_s, tol.radius)
-        for face, polygon in zip(faces, polygons, strict=True)
+        _band_pieces(face.convex_pieces, map_s, Y_AXIS, t_s)
+        for face, map_s in zip(faces, maps_s, strict=True)
     ]
 
     # Step 2.1: T^l_123, the common region of the strips along n_i^l.
     center_l = frame_l.project(com)
-    a_l = projections(faces, frame_l, tol)
     n_l = [frame_l.project(n) for n in (n1, n2, n3)]
-    t_l = _strips_intersection(a_l, n_l, center_l, tol)
+    strips = [
+        convex.strip(frame_l.project(face.vertices).tolist(), direction)
+        for face, direction in zip(faces, n_l, strict=True)
+    ]
+    t_l = _strips_region(strips, center_l, tol)
     if t_l is None:
-        return PositionResult("3.2 non-parallel step 2.1: T^l_123 empty", frame_s, projections=a_s)
+        return verdict("3.2 non-parallel step 2.1: T^l_123 empty")
     # Steps 2.2-2.3 and 3: A_il (T^l swept back along -n_i^l onto A_i), A_ig = A_is ∩ A_il.
     a_ig = []
-    for index, (face, region, direction) in enumerate(zip(faces, a_is, n_l, strict=True)):
-        swept = planar.sweep(t_l, -direction / np.linalg.norm(direction), tol.radius)
-        part = face_preimage(face, region, swept, frame_l, tol.radius)
-        if part.is_empty or part.area <= tol.area:
-            return PositionResult(
-                f"3.2 non-parallel step 3: A_ig empty (finger {index + 1})",
-                frame_s,
-                projections=a_s,
-            )
+    for index, (pieces, map_l, direction) in enumerate(zip(a_is, maps_l, n_l, strict=True)):
+        shift = -tol.radius * direction / np.linalg.norm(direction)
+        swept = convex.hull(t_l + convex.translate(t_l, float(shift[0]), float(shift[1])))
+        part = _preimage(pieces, map_l, swept, tol.radius)
+        if sum(convex.area(piece) for piece in part) <= tol.area:
+            return verdict(f"3.2 non-parallel step 3: A_ig empty (finger {index + 1})")
         a_ig.append(part)
 
     # Steps 4-5: F^s_ig, the common band of the A_ig projected on Π_s.
-    a_sg = [to_plane(face, part, frame_s, tol.area) for face, part in zip(faces, a_ig, strict=True)]
-    f_ig = planar.common_interval([planar.extent(a, y_axis) for a in a_sg], tol.length)
-    if f_ig is None:
-        return PositionResult("3.2 non-parallel step 5: F^s_ig empty", frame_s, projections=a_s)
-
-    refined = _refined_band(faces, a_ig, f_ig, frame_s, frame_l, n_l, center_l, tol)
-    f_region = _hull_in_band(a_s, refined or f_ig, center, tol)
-    return PositionResult(
-        "accepted",
-        frame_s,
-        f_region,
-        a_s,
-        {"T^s_123": t_s, "T^l_123": t_l, "F^s_ig": f_ig, "A^l": a_l, "frame_l": frame_l},
+    f_ig = planar.common_interval(
+        [_extent(part, map_s, Y_AXIS) for part, map_s in zip(a_ig, maps_s, strict=True)],
+        tol.length,
     )
+    if f_ig is None:
+        return verdict("3.2 non-parallel step 5: F^s_ig empty")
+
+    refined = _refined_band(a_ig, f_ig, maps_s, maps_l, n_l, center_l, tol)
+    pieces_s = _plane_pieces(faces, maps_s)
+    return verdict(
+        "accepted",
+        f_region=_hull_in_band(pieces_s, refined or f_ig),
+        pieces_s=pieces_s,
+        regions={"T^s_123": t_s, "T^l_123": t_l, "F^s_ig": f_ig, "frame_l": frame_l},
+    )
+
+
+@dataclass(frozen=True)
+class _Verdict:
+    """Builds the :class:`PositionResult` of one set on its plane Π_s."""
+
+    faces: tuple[Face, Face, Face]
+    tol: Tolerances
+    frame_s: PlaneFrame | None
+
+    def __call__(self, stage: str, **accepted) -> PositionResult:
+        return PositionResult(stage, self.faces, self.tol, self.frame_s, **accepted)
+
+
+def _plane_pieces(faces, maps) -> tuple[list[convex.Polygon], ...]:
+    """The faces' convex pieces projected on a plane (flat pieces for an edge-on face)."""
+    return tuple(
+        [face_map.apply(piece) for piece in face.convex_pieces]
+        for face, face_map in zip(faces, maps, strict=True)
+    )
+
+
+def _band_pieces(pieces, face_map: FaceMap, axis, interval) -> list[convex.Polygon]:
+    """The parts of a face's pieces whose projection q satisfies lo <= q · axis <= hi."""
+    (gx, gy), base = face_map.linear(axis)
+    lo, hi = interval[0] - base, interval[1] - base
+    if gx * gx + gy * gy <= 1e-24:
+        return list(pieces) if lo <= 0 <= hi else []
+    return [c for piece in pieces if (c := convex.clip_band(piece, (gx, gy), lo, hi))]
+
+
+def _extent(pieces, face_map: FaceMap, axis) -> tuple[float, float]:
+    """The interval of ``q · axis`` over the projection of a face region."""
+    gradient, base = face_map.linear(axis)
+    lo, hi = convex.extent(pieces, gradient)
+    return lo + base, hi + base
+
+
+def _strips_region(strips, center, tol: Tolerances) -> convex.Polygon | None:
+    """The common region of strips (:func:`convex.strip`) near ``center``; None when empty."""
+    region = convex.square(center, tol.radius)
+    for strip in strips:
+        if strip is None:
+            return None
+        region = convex.clip_band(region, *strip)
+    return region if convex.area(region) > tol.area else None
+
+
+def _preimage(pieces, face_map: FaceMap, region: convex.Polygon, radius: float):
+    """The parts of a face's pieces that project into a convex plane region (steps 2.3, 3).
+
+    When the face is not seen edge-on the projection is invertible and the
+    region maps back; edge-on, the face projects on a line and the preimage is
+    the band of face points whose image lies in the chord of that line through
+    the region.
+    """
+    if not face_map.edge_on:
+        back = face_map.inverse().apply(region)
+        return [c for piece in pieces if (c := convex.intersect(piece, back))]
+    direction = face_map.widest_axis()
+    span = convex.chord(region, (face_map.t0, face_map.t1), direction)
+    if span is None:
+        return []
+    lo, hi = max(span[0], -radius), min(span[1], radius)
+    shifted = FaceMap(face_map.m00, face_map.m01, face_map.m10, face_map.m11, 0.0, 0.0)
+    return _band_pieces(pieces, shifted, direction, (lo, hi))
+
+
+def _hull_in_band(pieces_by_face, interval) -> convex.Polygon:
+    """F^s: the convex hull of the parts of the projected regions inside the band (y)."""
+    points = [
+        point
+        for pieces in pieces_by_face
+        for piece in pieces
+        for point in convex.clip_band(piece, Y_AXIS, *interval)
+    ]
+    return convex.hull(points)
+
+
+def _refined_band(a_ig, f_ig, maps_s, maps_l, n_l, center_l, tol: Tolerances):
+    """The non-parallel F^s refinement: the band of the segments s^s_is, or None."""
+    parts = [_band_pieces(part, m, Y_AXIS, f_ig) for part, m in zip(a_ig, maps_s, strict=True)]
+    if not all(parts):
+        return None
+    strips = [
+        convex.strip([point for piece in part for point in map_l.apply(piece)], direction)
+        for part, map_l, direction in zip(parts, maps_l, n_l, strict=True)
+    ]
+    t_l_ig = _strips_region(strips, center_l, tol)
+    if t_l_ig is None:
+        return None
+    c_l = convex.centroid(t_l_ig)
+    intervals = []
+    for part, map_s, map_l, direction in zip(parts, maps_s, maps_l, n_l, strict=True):
+        heights = _line_heights(part, map_l, c_l, direction, map_s)
+        if heights is None:
+            return None
+        intervals.append(heights)
+    return planar.common_interval(intervals, tol.length)
+
+
+def _line_heights(pieces, map_l: FaceMap, point, direction, map_s: FaceMap):
+    """The y extent on Π_s of the face points whose Π_l image lies on a line; None if none."""
+    normal = planar.perpendicular(direction)
+    g, base = map_l.linear(normal)
+    value = float(normal @ np.asarray(point)) - base
+    norm2 = g[0] * g[0] + g[1] * g[1]
+    if norm2 <= 1e-24:
+        return _extent(pieces, map_s, Y_AXIS) if abs(value) <= 1e-12 else None
+    foot = (g[0] * value / norm2, g[1] * value / norm2)
+    along = (-g[1] / np.sqrt(norm2), g[0] / np.sqrt(norm2))
+    ends = []
+    for piece in pieces:
+        span = convex.chord(piece, foot, along)
+        if span is not None:
+            ends += [(foot[0] + t * along[0], foot[1] + t * along[1]) for t in span]
+    if not ends:
+        return None
+    return _extent([ends], map_s, Y_AXIS)
 
 
 def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
@@ -181,10 +314,10 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     a1, a2, a3 = projections(faces, first, tol)
     hull = shapely.union(a1, a2).convex_hull  # U
     if hull.intersection(a3).area <= tol.area:
-        return PositionResult("3.2 double step 2: U ∩ A^s_3 empty", first, projections=(a1, a2, a3))
+        return _Verdict(faces, tol, first)("3.2 double step 2: U ∩ A^s_3 empty")
     stage = _double_containment_stage(a1, a2, a3, tol)
     if stage != "accepted":
-        return PositionResult(stage, first, projections=(a1, a2, a3))
+        return _Verdict(faces, tol, first)(stage)
 
     # F^s: direction of L_c (centroids of the smaller finger region and of A3^s) or of e.
     small, big = (a1, a2) if a1.area <= a2.area else (a2, a1)
@@ -192,22 +325,20 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     lc = (
         planar.line(c_small, c3 - c_small, tol.radius) if np.linalg.norm(c3 - c_small) > 0 else None
     )
-    if lc is not None and lc.intersects(big):
-        direction_2d = c3 - c_small
-    else:
-        direction_2d = _bridge_edge_direction(hull, small, big, c3, tol)
-    direction = first.lift(direction_2d)
-    frame_s = frame_from_x(direction, n3)
-    center = frame_s.project(com)
-    a_s = projections(faces, frame_s, tol)
-    y_axis = np.array([0.0, 1.0])
-    f_band = planar.common_interval([planar.extent(a, y_axis) for a in a_s], tol.length)
-    if f_band is None:
-        return PositionResult("3.2 double: F^s_ig empty", frame_s, projections=a_s)
-    f_region = _hull_in_band(a_s, f_band, center, tol)
     uses_lc = lc is not None and lc.intersects(big)
-    return PositionResult(
-        "accepted", frame_s, f_region, a_s, {"F^s_ig": f_band, "e_A1A2": "L_c" if uses_lc else "e"}
+    direction_2d = c3 - c_small if uses_lc else _bridge_edge_direction(hull, small, big, c3, tol)
+    frame_s = frame_from_x(first.lift(direction_2d), n3)
+    verdict = _Verdict(faces, tol, frame_s)
+    heights = [face.vertices @ frame_s.y for face in faces]
+    f_band = planar.common_interval([(h.min(), h.max()) for h in heights], tol.length)
+    if f_band is None:
+        return verdict("3.2 double: F^s_ig empty")
+    pieces_s = _plane_pieces(faces, [FaceMap.of(face, frame_s) for face in faces])
+    return verdict(
+        "accepted",
+        f_region=_hull_in_band(pieces_s, f_band),
+        pieces_s=pieces_s,
+        regions={"F^s_ig": f_band, "e_A1A2": "L_c" if uses_lc else "e"},
     )
 
 
@@ -216,67 +347,27 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     n2, n3 = faces[1].normal, faces[2].normal
     n2s = unit(project_on_plane(n2, n3))
     frame_s = _thumb_plane(n3, n2s)
-    a1, a2, a3 = a_s = projections(faces, frame_s, tol)
-    nested = nested_stage(a_s, tol)
+    verdict = _Verdict(faces, tol, frame_s)
+    nested = nested_stage(faces, frame_s, tol)
     if nested is not None:
-        return PositionResult(nested, frame_s, projections=a_s)
+        return verdict(nested)
     if n2s is None:
-        return PositionResult("3.2 simple: n_2^s undefined (n_2 parallel to n_3)")
-    center = frame_s.project(com)
-    a13 = a1.intersection(a3)
-    if a13.is_empty or a13.area <= tol.area:
-        return PositionResult("3.2 simple step 1: A^s_13 empty", frame_s, projections=a_s)
-    y_axis = np.array([0.0, 1.0])
-    f_band = planar.common_interval([planar.extent(a, y_axis) for a in (a13, a2)], tol.length)
+        return verdict("3.2 simple: n_2^s undefined (n_2 parallel to n_3)")
+    pieces_s = _plane_pieces(faces, [FaceMap.of(face, frame_s) for face in faces])
+    a13 = [c for p in pieces_s[0] for q in pieces_s[2] if (c := convex.intersect(p, q))]
+    if sum(convex.area(piece) for piece in a13) <= tol.area:
+        return verdict("3.2 simple step 1: A^s_13 empty")
+    f_band = planar.common_interval(
+        [convex.extent(a13, Y_AXIS), convex.extent(pieces_s[1], Y_AXIS)], tol.length
+    )
     if f_band is None:
-        return PositionResult("3.2 simple step 2: F^s_123 empty", frame_s, projections=a_s)
-    f_region = _hull_in_band((a13, a2), f_band, center, tol)
-    return PositionResult("accepted", frame_s, f_region, a_s, {"F^s_123": f_band, "A^s_13": a13})
-
-
-def _strips_intersection(regions, directions, center, tol: Tolerances):
-    """The common region of the strips swept by each region along its direction, or None."""
-    common = None
-    for region, direction in zip(regions, directions, strict=True):
-        if np.linalg.norm(direction) < 1e-9:
-            return None
-        strip = planar.strip(region, direction, center, tol.radius)
-        if strip is None:
-            return None
-        common = strip if common is None else common.intersection(strip)
-        if common.is_empty or common.area <= tol.area:
-            return None
-    return common
-
-
-def _hull_in_band(regions, interval, center, tol: Tolerances) -> BaseGeometry:
-    """F^s: the convex hull of the parts of the regions inside the band ``interval`` (y)."""
-    band = planar.band(interval[0], interval[1], np.array([0.0, 1.0]), center, tol.radius)
-    parts = [region.intersection(band) for region in regions]
-    return shapely.union_all(parts).convex_hull
-
-
-def _refined_band(faces, a_ig, f_ig, frame_s, frame_l, n_l, center_l, tol: Tolerances):
-    """The non-parallel F^s refinement: the band of the segments s^s_is, or None."""
-    y_axis = np.array([0.0, 1.0])
-    parts = [
-        face_band(face, region, frame_s, y_axis, f_ig, tol.radius)
-        for face, region in zip(faces, a_ig, strict=True)
-    ]
-    parts_l = [
-        to_plane(face, part, frame_l, tol.area) for face, part in zip(faces, parts, strict=True)
-    ]
-    t_l_ig = _strips_intersection(parts_l, n_l, center_l, tol)
-    if t_l_ig is None:
-        return None
-    c_l = planar.centroid(t_l_ig)
-    segments = []
-    for face, part, direction in zip(faces, parts, n_l, strict=True):
-        segment = face_line(face, part, frame_l, c_l, direction, tol.radius)
-        if segment.is_empty:
-            return None
-        segments.append(to_plane(face, segment, frame_s, tol.area))
-    return planar.common_interval([planar.extent(s, y_axis) for s in segments], tol.length)
+        return verdict("3.2 simple step 2: F^s_123 empty")
+    return verdict(
+        "accepted",
+        f_region=_hull_in_band((a13, pieces_s[1]), f_band),
+        pieces_s=pieces_s,
+        regions={"F^s_123": f_band, "A^s_13": a13},
+    )
 
 
 def _double_containment_stage(a1, a2, a3, tol: Tolerances) -> str:

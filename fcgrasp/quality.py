@@ -11,10 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
-from shapely.geometry import MultiPoint
 
-from fcgrasp import planar
+from fcgrasp import convex
 from fcgrasp.grasp_plane import GraspPlane
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.position import Tolerances
@@ -87,12 +85,11 @@ def measure(
     f_s = result.f_region
     com = polyhedron.center_of_mass
     c_m_s, c_m_p = result.frame_s.project(com), plane.frame.project(com)
-    c_i_s = planar.centroid(f_s)
+    c_i_s = np.array(convex.centroid(f_s))
     distances_s = _centre_distances(f_s, c_i_s, c_m_s, tol)
     distances_p = _centre_distances(plane.p_region, plane.c_ip, c_m_p, tol)
     reach_region = plane.p_region if face_set.kind == "double-opposite-parallel" else plane.u_a
-    d4 = planar.exit_distance(reach_region, plane.c_ip, plane.c_ua, tol.radius)
-    a1_s, a2_s = result.projections[0], result.projections[1]
+    d4 = convex.exit_distance(reach_region, plane.c_ip, plane.c_ua)
     return QualityMeasures(
         d1_s=distances_s[0],
         d1_p=distances_p[0],
@@ -100,24 +97,37 @@ def measure(
         d2_p=distances_p[1],
         d3_p=float(np.linalg.norm(plane.c_ip - plane.c_ua)),
         d4_p=d4 if d4 is not None else 0.0,
-        area_p=plane.p_region.area,
-        area_f_s=f_s.area,
+        area_p=convex.area(plane.p_region),
+        area_f_s=convex.area(f_s),
         area_u_ob_s=_hull_area(result.frame_s.project(polyhedron.vertices)),
         area_u_ob_p=_hull_area(plane.frame.project(polyhedron.vertices)),
-        area_ov_s=shapely.intersection_all([a1_s, a2_s, f_s]).area,
-        c_ua_in_p=planar.contains_point(plane.p_region, plane.c_ua, tol.length),
+        area_ov_s=_overlap_area(result.pieces_s[0], result.pieces_s[1], f_s),
+        c_ua_in_p=convex.contains(plane.p_region, plane.c_ua, tol.length),
     )
 
 
 def _centre_distances(region, centre, com, tol: Tolerances):
     """(d1, d2): c_m to the centroid, and the centroid to the boundary towards c_m."""
-    if not planar.contains_point(region, com, tol.length):
+    if not convex.contains(region, com, tol.length):
         return None, None
     d1 = float(np.linalg.norm(com - centre))
-    d2 = planar.exit_distance(region, centre, com, tol.radius) if d1 > 0 else d1
+    d2 = convex.exit_distance(region, centre, com) if d1 > 0 else d1
     return d1, d2
 
 
 def _hull_area(points: np.ndarray) -> float:
     """Area of the convex hull of 2-D points: U_ob^J."""
-    return MultiPoint(points).convex_hull.area
+    return convex.area(convex.hull(convex.from_array(points)))
+
+
+def _overlap_area(first, second, f_s: convex.Polygon) -> float:
+    """A^s_ov: the area of A^s_1 ∩ A^s_2 ∩ F^s, from the fingers' convex pieces on Π_s."""
+    if convex.area(f_s) == 0:
+        return 0.0
+    total = 0.0
+    for piece in first:
+        inside = convex.intersect(piece, f_s)
+        for other in second:
+            if inside and convex.area(other) > 0:
+                total += convex.area(convex.intersect(inside, other))
+    return total
