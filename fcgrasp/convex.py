@@ -20,13 +20,15 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 
+import numpy as np
+
 Point = tuple[float, float]
 Polygon = list[Point]
 
 
-def from_array(points: Iterable[Sequence[float]]) -> Polygon:
+def from_array(points) -> Polygon:
     """A polygon from any (n, 2) array-like."""
-    return [(float(x), float(y)) for x, y in points]
+    return list(map(tuple, np.asarray(points, dtype=float).tolist()))
 
 
 def clip(polygon: Polygon, a: float, b: float, c: float) -> Polygon:
@@ -112,6 +114,26 @@ def intersect(polygon: Polygon, convex: Polygon) -> Polygon:
                 return []
         px, py = qx, qy
     return polygon
+
+
+def inset(polygon: Polygon, distance: float) -> Polygon:
+    """A convex polygon with every edge moved ``distance`` inwards (a mitred negative buffer).
+
+    The intersection of the edges' half-planes shifted inwards: empty when the
+    polygon is narrower than twice the distance.
+    """
+    sign = 1.0 if signed_area(polygon) > 0 else -1.0
+    result = polygon
+    px, py = polygon[-1]
+    for qx, qy in polygon:
+        if not _rounding_edge(px, py, qx, qy):
+            a, b = sign * (qy - py), -sign * (qx - px)
+            length = math.hypot(a, b)
+            result = clip(result, a, b, a * px + b * py - distance * length)
+            if not result:
+                return []
+        px, py = qx, qy
+    return result
 
 
 def _rounding_edge(px: float, py: float, qx: float, qy: float) -> bool:

@@ -51,9 +51,10 @@ class PlaneFrame:
 
 def frame_from_x(x: np.ndarray, normal: np.ndarray) -> PlaneFrame:
     """The plane with the given normal whose x axis is ``x`` projected on it."""
-    normal = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
+    normal = np.asarray(normal, dtype=float)
+    normal = normal / math.sqrt(normal @ normal)
     x = np.asarray(x, dtype=float) - (np.asarray(x) @ normal) * normal
-    x /= np.linalg.norm(x)
+    x /= math.sqrt(x @ x)
     return PlaneFrame(x=x, y=cross(normal, x))
 
 
@@ -75,10 +76,18 @@ def face_polygon(face: Face, shrink: float = 0.0) -> Polygon:
 
 
 @lru_cache(maxsize=4096)
-def face_rings(face: Face, shrink: float = 0.0) -> tuple[np.ndarray, ...]:
-    """The boundary rings (closed (n, 2) arrays) of :func:`face_polygon`; () when it is empty."""
+def face_rings(face: Face, shrink: float = 0.0) -> tuple[list[tuple[float, float]], ...]:
+    """The closed boundary rings of :func:`face_polygon` as point lists; () when it is empty.
+
+    A convex face is shrunk by :func:`convex.inset`, the same mitred polygon
+    without a shapely buffer.
+    """
+    if len(face.convex_pieces) == 1:
+        ring = convex.inset(face.convex_pieces[0], shrink) if shrink > 0 else face.convex_pieces[0]
+        area = convex.area(ring) if ring else 0.0
+        return (ring + ring[:1],) if area > 0 else ()
     return tuple(
-        np.asarray(ring.coords)
+        list(ring.coords)
         for polygon in getattr(face_polygon(face, shrink), "geoms", [face_polygon(face, shrink)])
         if not polygon.is_empty
         for ring in (polygon.exterior, *polygon.interiors)
@@ -108,8 +117,7 @@ class FaceMap:
 
     @classmethod
     def of(cls, face: Face, frame: PlaneFrame) -> FaceMap:
-        (m00, m01), (m10, m11) = face_map(face, frame)[0].tolist()
-        t0, t1 = frame.project(face.centroid).tolist()
+        (m00, m01, t0), (m10, m11, t1) = (frame.axes @ face.affine).tolist()
         return cls(m00, m01, m10, m11, t0, t1)
 
     def apply(self, polygon: convex.Polygon) -> convex.Polygon:

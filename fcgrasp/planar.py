@@ -146,22 +146,26 @@ def region_inside(inner: BaseGeometry, outer: BaseGeometry, area_tol: float) -> 
     return inner.within(outer)
 
 
-def line_pieces(rings, point: np.ndarray, direction: np.ndarray) -> list[tuple[float, float]]:
+def line_pieces(rings, point, direction) -> list[tuple[float, float]]:
     """The intervals of t where ``point + t direction`` (unit) lies inside a polygonal region.
 
-    ``rings`` are the closed boundary rings of disjoint polygons with holes
-    (any orientation): the line crosses the boundary at the sorted crossings,
-    and the even-odd rule pairs them into inside intervals. A vertex on the
-    line counts as being on its negative side, so it is crossed once or not.
+    ``rings`` are the closed boundary rings (point lists, last = first) of
+    disjoint polygons with holes, any orientation: the line crosses the
+    boundary at the sorted crossings, and the even-odd rule pairs them into
+    inside intervals. A vertex on the line counts as being on its negative
+    side, so the line crosses there once or not at all.
     """
-    normal = np.array([-direction[1], direction[0]])
+    x0, y0 = float(point[0]), float(point[1])
+    dx, dy = float(direction[0]), float(direction[1])
     crossings = []
     for ring in rings:
-        side = (ring - point) @ normal
-        above = side > 0
-        edges = np.flatnonzero(above[:-1] != above[1:])
-        start, end = ring[edges], ring[edges + 1]
-        weight = (side[edges] / (side[edges] - side[edges + 1]))[:, None]
-        crossings.append((start + weight * (end - start) - point) @ direction)
-    values = np.sort(np.concatenate(crossings)) if crossings else np.empty(0)
-    return [(float(lo), float(hi)) for lo, hi in zip(values[0::2], values[1::2], strict=True)]
+        px, py = ring[0]
+        side_p = dx * (py - y0) - dy * (px - x0)
+        for qx, qy in ring[1:]:
+            side_q = dx * (qy - y0) - dy * (qx - x0)
+            if (side_p > 0) != (side_q > 0):
+                w = side_p / (side_p - side_q)
+                crossings.append((px + w * (qx - px) - x0) * dx + (py + w * (qy - py) - y0) * dy)
+            px, py, side_p = qx, qy, side_q
+    crossings.sort()
+    return list(zip(crossings[0::2], crossings[1::2], strict=True))

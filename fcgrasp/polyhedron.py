@@ -51,6 +51,11 @@ class Face:
         v = np.cross(outward, u)
         return np.array([u, v, outward])
 
+    @cached_property
+    def affine(self) -> np.ndarray:
+        """The (3, 3) matrix of columns u, v, centroid: 3-D point = affine @ (a, b, 1)."""
+        return np.column_stack([self.frame[0], self.frame[1], self.centroid])
+
     def to_2d(self, points: np.ndarray) -> np.ndarray:
         """Coordinates of 3-D points (projected on the face plane) in :attr:`frame`."""
         return (np.asarray(points, dtype=float) - self.centroid) @ self.frame[:2].T

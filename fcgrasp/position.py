@@ -25,6 +25,7 @@ Decisions where the paper is ambiguous (docs/planner.md):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -82,8 +83,9 @@ class PositionResult:
 
 def unit(vector: np.ndarray) -> np.ndarray | None:
     """The unit vector along ``vector``, or None for a (near) zero vector."""
-    norm = float(np.linalg.norm(vector))
-    return None if norm < 1e-9 else np.asarray(vector, dtype=float) / norm
+    vector = np.asarray(vector, dtype=float)
+    norm = math.sqrt(vector @ vector)
+    return None if norm < 1e-9 else vector / norm
 
 
 def project_on_plane(vector: np.ndarray, normal: np.ndarray) -> np.ndarray:
@@ -98,24 +100,52 @@ def projections(faces: tuple[Face, Face, Face], frame: PlaneFrame, tol: Toleranc
 
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
     """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
-    return nested_stage(faces, _thumb_plane(faces[2].normal, None), tol)
+    frame = _thumb_plane(faces[2].normal, None)
+    return nested_stage(faces, frame, _plane_pieces(faces, frame), tol)
 
 
-def nested_stage(faces: tuple[Face, Face, Face], frame: PlaneFrame, tol: Tolerances) -> str | None:
+def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | None:
     """The nesting verdict from the fingers' projections on a plane parallel to A3.
 
     Only fingers whose projected bounding boxes nest can nest, so the shapely
     containment test runs for those alone.
     """
-    boxes = [frame.project(face.vertices) for face in faces[:2]]
-    low, high = [b.min(axis=0) for b in boxes], [b.max(axis=0) for b in boxes]
+    boxes = []
+    for pieces in pieces_s[:2]:
+        xs = [x for piece in pieces for x, _ in piece]
+        ys = [y for piece in pieces for _, y in piece]
+        boxes.append((min(xs), min(ys), max(xs), max(ys)))
     slack = tol.length
     for inner, outer in ((0, 1), (1, 0)):
-        if (low[inner] >= low[outer] - slack).all() and (high[inner] <= high[outer] + slack).all():
-            a_s = projections(faces, frame, tol)
-            if planar.region_inside(a_s[inner], a_s[outer], tol.area):
-                return f"3.1: A^s_{inner + 1} inside A^s_{outer + 1}"
+        (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[inner], boxes[outer]
+        boxed = ax0 >= bx0 - slack and ay0 >= by0 - slack and ax1 <= bx1 + slack
+        if (
+            boxed
+            and ay1 <= by1 + slack
+            and _inside(pieces_s[inner], pieces_s[outer], faces, frame, (inner, outer), tol)
+        ):
+            return f"3.1: A^s_{inner + 1} inside A^s_{outer + 1}"
     return None
+
+
+def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) -> bool:
+    """Is one projected face inside another? By areas of the convex pieces' overlaps.
+
+    ``inner`` lies in ``outer`` when the overlap leaves at most ``tol.area`` of
+    it outside (the pieces of each face are disjoint). A projection without
+    area (a face seen edge-on) is a segment; shapely decides its containment.
+    """
+    area = sum(convex.area(piece) for piece in inner)
+    if area <= tol.area:
+        a_s = projections(faces, frame, tol)
+        return planar.region_inside(a_s[indices[0]], a_s[indices[1]], tol.area)
+    overlap = sum(
+        convex.area(convex.intersect(piece, other))
+        for piece in inner
+        for other in outer
+        if convex.area(other) > 0
+    )
+    return area - overlap <= tol.area
 
 
 def _thumb_plane(n3: np.ndarray, x: np.ndarray | None) -> PlaneFrame:
@@ -130,13 +160,14 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     bisector = None if n1s is None or n2s is None else unit(n1s - n2s)
     frame_s = _thumb_plane(n3, bisector)
     verdict = _Verdict(faces, tol, frame_s)
-    nested = nested_stage(faces, frame_s, tol)
+    maps_s = [FaceMap.of(face, frame_s) for face in faces]
+    pieces_s = _plane_pieces(faces, frame_s, maps_s)
+    nested = nested_stage(faces, frame_s, pieces_s, tol)
     if nested is not None:
         return verdict(nested)
     if bisector is None:
         return verdict("3.2 non-parallel: n_b^s undefined (n_1^s and -n_2^s opposite)")
     frame_l = PlaneFrame(x=frame_s.x, y=n3)  # Π_l: contains n_b^s and n3, normal ∥ y of Π_s
-    maps_s = [FaceMap.of(face, frame_s) for face in faces]
     maps_l = [FaceMap.of(face, frame_l) for face in faces]
 
     # Step 1.1: T^s_123, the common band along n_b^s.
@@ -179,7 +210,6 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
         return verdict("3.2 non-parallel step 5: F^s_ig empty")
 
     refined = _refined_band(a_ig, f_ig, maps_s, maps_l, n_l, center_l, tol)
-    pieces_s = _plane_pieces(faces, maps_s)
     return verdict(
         "accepted",
         f_region=_hull_in_band(pieces_s, refined or f_ig),
@@ -200,8 +230,9 @@ class _Verdict:
         return PositionResult(stage, self.faces, self.tol, self.frame_s, **accepted)
 
 
-def _plane_pieces(faces, maps) -> tuple[list[convex.Polygon], ...]:
+def _plane_pieces(faces, frame: PlaneFrame, maps=None) -> tuple[list[convex.Polygon], ...]:
     """The faces' convex pieces projected on a plane (flat pieces for an edge-on face)."""
+    maps = maps or [FaceMap.of(face, frame) for face in faces]
     return tuple(
         [face_map.apply(piece) for piece in face.convex_pieces]
         for face, face_map in zip(faces, maps, strict=True)
@@ -333,7 +364,7 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     f_band = planar.common_interval([(h.min(), h.max()) for h in heights], tol.length)
     if f_band is None:
         return verdict("3.2 double: F^s_ig empty")
-    pieces_s = _plane_pieces(faces, [FaceMap.of(face, frame_s) for face in faces])
+    pieces_s = _plane_pieces(faces, frame_s)
     return verdict(
         "accepted",
         f_region=_hull_in_band(pieces_s, f_band),
@@ -348,12 +379,12 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     n2s = unit(project_on_plane(n2, n3))
     frame_s = _thumb_plane(n3, n2s)
     verdict = _Verdict(faces, tol, frame_s)
-    nested = nested_stage(faces, frame_s, tol)
+    pieces_s = _plane_pieces(faces, frame_s)
+    nested = nested_stage(faces, frame_s, pieces_s, tol)
     if nested is not None:
         return verdict(nested)
     if n2s is None:
         return verdict("3.2 simple: n_2^s undefined (n_2 parallel to n_3)")
-    pieces_s = _plane_pieces(faces, [FaceMap.of(face, frame_s) for face in faces])
     a13 = [c for p in pieces_s[0] for q in pieces_s[2] if (c := convex.intersect(p, q))]
     if sum(convex.area(piece) for piece in a13) <= tol.area:
         return verdict("3.2 simple step 1: A^s_13 empty")
