@@ -27,6 +27,8 @@ from fcgrasp.errors import InputError
 DEFAULT_CONE_EDGES = 8
 INTERIOR_TOLERANCE = 1e-9
 """The origin must be at least this far inside every facet (in wrench units)."""
+HULL_CHECK = 1e-10
+"""How far outside a facet a wrench may lie (relative) for the unmerged hull to be kept."""
 
 
 @dataclass(frozen=True)
@@ -97,14 +99,35 @@ def check_force_closure(
     if mu == 0 or np.linalg.matrix_rank(wrenches, tol=1e-10) < 6:
         return ClosureResult(force_closure=False, epsilon=0.0, **verdict)
     try:
-        hull = ConvexHull(wrenches)
+        equations = hull_equations(wrenches)
     except QhullError:
         return ClosureResult(force_closure=False, epsilon=0.0, **verdict)
     # Facet equations are [unit normal, offset] with normal·x + offset <= 0 inside.
-    distances = -hull.equations[:, -1]
+    distances = -equations[:, -1]
     epsilon = float(distances.min())
     closed = epsilon > INTERIOR_TOLERANCE
     return ClosureResult(force_closure=closed, epsilon=max(epsilon, 0.0), **verdict)
+
+
+def hull_equations(points: np.ndarray) -> np.ndarray:
+    """The facet equations of the convex hull, fast when Qhull's output can be trusted.
+
+    Qhull's default in 6-D merges facets to handle precision problems ('Qx'),
+    which takes about 4 ms on 24 wrenches; without pre-merging ('Q0') it
+    takes about 1 ms but may leave precision errors. The fast hull is kept
+    when every point lies inside every facet (within ``HULL_CHECK``): a closed
+    triangulated surface (Qhull's output always is) that is locally convex is
+    the convex hull, so its nearest facet gives ε. Otherwise, or when Qhull
+    fails, the default (merged) hull decides.
+    """
+    try:
+        equations = ConvexHull(points, qhull_options="Q0").equations
+        scale = float(np.abs(points).max())
+        if (points @ equations[:, :-1].T + equations[:, -1]).max() <= HULL_CHECK * scale:
+            return equations
+    except QhullError:
+        pass
+    return ConvexHull(points).equations
 
 
 def _validate(points, normals, mu, center_of_mass, torque_scale, cone_edges) -> None:

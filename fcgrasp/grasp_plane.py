@@ -25,12 +25,13 @@ area(U_ob^p) would no longer stay in [0, 1] as q2 requires.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from fcgrasp import convex, planar
-from fcgrasp.frames import PlaneFrame, face_map, face_rings
+from fcgrasp.frames import FaceMap, PlaneFrame, face_rings
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.position import Tolerances
 from fcgrasp.selection import FaceSet
@@ -84,24 +85,24 @@ def build_grasp_plane(
     frame, orientation = _plane_frame(face_set, frame_s.x, mu)
     height = float(frame.normal @ anchor)
 
-    segments = tuple(
+    ends = [
         _section(face, frame, height, security_distance, index, tol)
         for index, face in enumerate(face_set.faces)
-    )
-    normals = np.array([frame.project(face.normal) for face in face_set.faces])
-    if (np.linalg.norm(normals, axis=1) < 1e-9).any():
+    ]
+    normals = frame.project(np.array([face.normal for face in face_set.faces]))
+    if (np.einsum("ij,ij->i", normals, normals) < 1e-18).any():
         raise GraspPlaneError("3.3: a face normal is orthogonal to Π_p (n_i^p = 0)")
-    u_a = convex.hull(convex.from_array(np.vstack(segments)))
+    u_a = convex.hull([point for pair in ends for point in pair])
     if convex.area(u_a) <= tol.area:
         raise GraspPlaneError("3.3: U_a has no area (the segments a_i are collinear)")
     c_ua = np.array(convex.centroid(u_a))
 
-    strips = zip(segments, normals, strict=True)
+    strips = zip(ends, normals.tolist(), strict=True)
     if face_set.kind == "double-opposite-parallel":
-        strips = [(segments[2], normals[2])]
+        strips = [(ends[2], normals[2].tolist())]
     p_region = u_a
-    for segment, direction in strips:
-        strip = convex.strip(segment.tolist(), direction)
+    for pair, direction in strips:
+        strip = convex.strip(pair, direction)
         p_region = convex.clip_band(p_region, *strip) if strip is not None else []
     if not p_region or convex.area(p_region) <= tol.area:
         raise GraspPlaneError("3.3: P^p empty (the force lines cannot meet in Π_p)")
@@ -109,7 +110,7 @@ def build_grasp_plane(
         frame=frame,
         height=height,
         through_com=through_com,
-        segments=segments,
+        segments=tuple(np.array(pair) for pair in ends),
         normals=normals,
         u_a=u_a,
         c_ua=c_ua,
@@ -138,22 +139,22 @@ def _plane_frame(face_set: FaceSet, e_direction: np.ndarray, mu: float):
 
 
 def _section(face, frame: PlaneFrame, height: float, security: float, index: int, tol):
-    """a_i: the longest piece of Π_p ∩ (A_i shrunk by the security distance), in Π_p coords."""
+    """a_i: the longest piece of Π_p ∩ (A_i shrunk by the security distance): its two ends."""
     rings = face_rings(face, security)
     if not rings:
         raise GraspPlaneError(
             f"4: face {face.id} is narrower than twice the security distance ({security} m)"
         )
-    # Face coordinates (a, b) lie on Π_p when g · (a, b) = height - normal · centroid.
-    g = face.frame[:2] @ frame.normal
-    if np.linalg.norm(g) < 1e-12:
+    # Face coordinates a lie on Π_p when g · a = height - normal · centroid.
+    ((gx, gy, base),) = (frame.normal @ face.affine).reshape(1, 3).tolist()
+    norm = math.hypot(gx, gy)
+    if norm < 1e-12:
         raise GraspPlaneError(f"3.3: face {face.id} is parallel to Π_p")
-    value = height - float(frame.normal @ face.centroid)
-    foot = g * value / (g @ g)
-    along = np.array([-g[1], g[0]]) / np.linalg.norm(g)
+    value = (height - base) / norm
+    foot, along = (gx / norm * value, gy / norm * value), (-gy / norm, gx / norm)
     pieces = [(lo, hi) for lo, hi in planar.line_pieces(rings, foot, along) if hi - lo > tol.length]
     if not pieces:
         raise GraspPlaneError(f"3.3: a_{index + 1} = Π_p ∩ A_{index + 1} is empty (face {face.id})")
     lo, hi = max(pieces, key=lambda piece: piece[1] - piece[0])
-    matrix, offset = face_map(face, frame)
-    return np.array([foot + lo * along, foot + hi * along]) @ matrix.T + offset
+    ends = [(foot[0] + t * along[0], foot[1] + t * along[1]) for t in (lo, hi)]
+    return FaceMap.of(face, frame).apply(ends)
