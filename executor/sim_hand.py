@@ -68,10 +68,14 @@ class HandBody:
         states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
-    def pinocchio_q(self) -> np.ndarray:
-        """The Pinocchio configuration (free flyer at the palm frame + finger joints)."""
+    def pinocchio_q(self, positions: np.ndarray | None = None) -> np.ndarray:
+        """The Pinocchio configuration (free flyer at the palm frame + finger joints).
+
+        ``positions``: the finger joints when the caller has just read them.
+        """
         wrist = self.wrist()
-        positions, _ = self.state()
+        if positions is None:
+            positions, _ = self.state()
         return np.concatenate([pin.SE3ToXYZQUAT(pin.SE3(wrist[:3, :3], wrist[:3, 3])), positions])
 
 

@@ -7,10 +7,16 @@ inertia tensor (uniform density, trimesh). A vertex is v_B = R_pᵀ (v_O − c),
 and T_WO = T_WB · T_BO with T_BO = (R_pᵀ, −R_pᵀ c).
 
 Collision shape: a convex mesh is the convex hull of its vertices
-(``GEOM_MESH`` with ``vertices=``, which Bullet hulls); a concave one is split by
-V-HACD (``pybullet.vhacd``) into convex parts, cached on disk by a hash of the
-mesh so the decomposition runs once per mesh; V-HACD's console chatter goes to
-a log file beside the cache, not to our stdout/stderr.
+(``GEOM_MESH`` with ``vertices=``, which Bullet hulls). A concave polyhedron is
+cut into convex pieces exactly (:func:`convex_pieces`: planes of faces at its
+reflex edges), written as one OBJ of parts (one ``o`` per piece, one convex
+hull each in Bullet) and cached on disk by a hash of the mesh. V-HACD
+(``pybullet.vhacd``) is the fallback when that fails (a mesh that would need
+more than :data:`MAX_PIECES` pieces); its console chatter goes to a log file
+beside the cache, not to our stdout/stderr. V-HACD was the only way first, but
+its hulls stand up to 1.7 mm outside the shipped concave meshes and it made the
+paper example's heptagonal prism one hull (the notch filled in), so fingertips
+met the object short of their contacts.
 """
 
 from __future__ import annotations
@@ -28,6 +34,8 @@ import trimesh
 
 WOOD_DENSITY = 700.0
 """kg/m³, the default density of a scenario's object."""
+MAX_PIECES = 32
+"""Most convex pieces of an exact decomposition; beyond, V-HACD approximates."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,15 +89,93 @@ def _is_convex(mesh: trimesh.Trimesh) -> bool:
     return bool(abs(hull.volume - mesh.volume) <= 1e-6 * max(hull.volume, 1e-12))
 
 
+def _reflex_edges(mesh: trimesh.Trimesh) -> np.ndarray:
+    """Indices (into ``mesh.face_adjacency``) of the edges where the surface folds inwards."""
+    return np.flatnonzero(~mesh.face_adjacency_convex & (mesh.face_adjacency_angles > 1e-6))
+
+
+def _cut(mesh: trimesh.Trimesh, normal: np.ndarray, origin: np.ndarray) -> list[trimesh.Trimesh]:
+    """The closed pieces of a mesh on either side of a plane (capped)."""
+    parts = []
+    for side in (1.0, -1.0):
+        part = mesh.slice_plane(origin, side * normal, cap=True)
+        if part is not None and len(part.faces) and part.volume > 1e-15:
+            part.merge_vertices()
+            parts.append(part)
+    return parts
+
+
+def convex_pieces(mesh: trimesh.Trimesh, limit: int = MAX_PIECES) -> list[trimesh.Trimesh] | None:
+    """An exact decomposition of a closed polyhedron into convex pieces, or None.
+
+    While a piece has a reflex edge, it is cut by the plane of one of the faces
+    at such an edge (a cut through a reflex edge leaves it convex on both
+    sides). Of the candidate planes the one leaving the fewest reflex edges is
+    taken, then the one whose smaller piece is largest (no slivers). None when
+    more than ``limit`` pieces would be needed.
+    """
+    edges = _reflex_edges(mesh)
+    if len(edges) == 0:
+        return [mesh]
+    best, seen = None, set()
+    for edge in edges:
+        for face in mesh.face_adjacency[edge]:
+            normal, origin = mesh.face_normals[face], mesh.triangles[face][0]
+            key = tuple(np.round(np.append(normal, normal @ origin), 9))
+            if key in seen:
+                continue
+            seen.add(key)
+            parts = _cut(mesh, normal, origin)
+            if len(parts) < 2:
+                continue
+            score = (sum(len(_reflex_edges(part)) for part in parts), -min(p.volume for p in parts))
+            if best is None or score < best[0]:
+                best = (score, parts)
+    if best is None:
+        return None
+    pieces = []
+    for part in best[1]:
+        sub = convex_pieces(part, limit - len(pieces) - 1)
+        if sub is None or len(pieces) + len(sub) > limit:
+            return None
+        pieces.extend(sub)
+    return pieces
+
+
+def _mesh_key(vertices_b: np.ndarray, triangles: np.ndarray) -> str:
+    return hashlib.sha256(
+        np.round(vertices_b, 9).tobytes() + np.asarray(triangles, np.int64).tobytes()
+    ).hexdigest()[:16]
+
+
+def exact_parts(vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path) -> Path | None:
+    """An OBJ of the exact convex pieces of a body-frame mesh (cached), or None."""
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    out = cache_dir / f"convex_{_mesh_key(vertices_b, triangles)}.obj"
+    if out.exists():
+        return out
+    pieces = convex_pieces(trimesh.Trimesh(vertices_b, triangles, process=True))
+    if pieces is None:
+        return None
+    lines, offset = [], 1
+    for k, piece in enumerate(pieces):
+        lines.append(f"o piece_{k}")
+        lines.extend(f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in piece.vertices)
+        lines.extend(f"f {a + offset} {b + offset} {c + offset}" for a, b, c in piece.faces)
+        offset += len(piece.vertices)
+    partial = out.with_suffix(f".{os.getpid()}.obj")
+    partial.write_text("\n".join(lines) + "\n")
+    partial.replace(out)  # atomic: parallel runs never read a half-written file
+    return out
+
+
 def vhacd_parts(
     vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path, client: int
 ) -> Path:
     """The V-HACD decomposition (an OBJ of convex parts) of a body-frame mesh, cached."""
     import pybullet as p
 
-    key = hashlib.sha256(
-        np.round(vertices_b, 9).tobytes() + np.asarray(triangles, np.int64).tobytes()
-    ).hexdigest()[:16]
+    key = _mesh_key(vertices_b, triangles)
     cache_dir.mkdir(parents=True, exist_ok=True)
     out = cache_dir / f"vhacd_{key}.obj"
     if out.exists():
@@ -112,18 +198,23 @@ def create_object_body(
     pose: np.ndarray,
     cache_dir: Path,
 ) -> tuple[int, bool]:
-    """The object's body at world pose T_WO ``pose``; returns (body id, convex?)."""
+    """The object's body at world pose T_WO ``pose``; returns (body id, collision shape).
+
+    The shape is "convex hull", "exact convex pieces" or "V-HACD".
+    """
     import pybullet as p
 
     body_from_object = properties.body_from_object()
     vertices_b = mesh.vertices @ body_from_object[:3, :3].T + body_from_object[:3, 3]
-    convex = _is_convex(mesh)
-    if convex:
+    if _is_convex(mesh):
+        kind = "convex hull"
         shape = p.createCollisionShape(
             p.GEOM_MESH, vertices=vertices_b.tolist(), physicsClientId=client
         )
     else:
-        parts = vhacd_parts(vertices_b, np.asarray(mesh.faces), cache_dir, client)
+        kind, parts = "exact convex pieces", exact_parts(vertices_b, mesh.faces, cache_dir)
+        if parts is None:
+            kind, parts = "V-HACD", vhacd_parts(vertices_b, mesh.faces, cache_dir, client)
         shape = p.createCollisionShape(p.GEOM_MESH, fileName=str(parts), physicsClientId=client)
     visual = p.createVisualShape(
         p.GEOM_MESH,
@@ -149,24 +240,50 @@ def create_object_body(
         localInertiaDiagonal=properties.principal_moments.tolist(),
         physicsClientId=client,
     )
-    return body, convex
+    return body, kind
+
+
+def push(client: int, body: int, force, torque) -> None:
+    """A force through the body's centre of mass and a torque, both world frame, for one step.
+
+    The body frame is the principal frame (its origin is the centre of mass), so
+    the base position is where the force acts; with ``WORLD_FRAME``
+    ``applyExternalForce`` takes that point in world coordinates. PyBullet
+    clears external forces and torques after every ``stepSimulation``: call
+    this before each step of the disturbance. ``applyExternalTorque`` on a base
+    had WORLD_FRAME and LINK_FRAME swapped in older PyBullet (bullet3 issue
+    #1949, fixed by PR #3950, 2021); tests/executor/test_simulation.py checks
+    the installed one against Δv = F t / m and ΔL = τ t in world axes.
+    """
+    import pybullet as p
+
+    position, _ = p.getBasePositionAndOrientation(body, physicsClientId=client)
+    p.applyExternalForce(
+        body, -1, [float(v) for v in force], position, p.WORLD_FRAME, physicsClientId=client
+    )
+    p.applyExternalTorque(
+        body, -1, [float(v) for v in torque], p.WORLD_FRAME, physicsClientId=client
+    )
 
 
 def pose_to_pybullet(transform: np.ndarray) -> tuple[list[float], list[float]]:
     """A 4x4 transform as PyBullet's (position, quaternion xyzw)."""
-    from scipy.spatial.transform import Rotation
+    import pinocchio as pin
 
-    return (
-        transform[:3, 3].tolist(),
-        Rotation.from_matrix(transform[:3, :3]).as_quat().tolist(),
-    )
+    quaternion = pin.Quaternion(np.ascontiguousarray(transform[:3, :3])).coeffs()
+    return transform[:3, 3].tolist(), quaternion.tolist()
 
 
 def pose_from_pybullet(position, orientation) -> np.ndarray:
-    """PyBullet's (position, quaternion xyzw) as a 4x4 transform."""
-    from scipy.spatial.transform import Rotation
+    """PyBullet's (position, quaternion xyzw) as a 4x4 transform.
+
+    Pinocchio's (Eigen's) quaternion conversions, not SciPy's Rotation: these
+    run several times per simulation step, and SciPy's take 25 µs a call
+    against 3 µs (a tenth of a box run's wall time).
+    """
+    import pinocchio as pin
 
     transform = np.eye(4)
-    transform[:3, :3] = Rotation.from_quat(orientation).as_matrix()
+    transform[:3, :3] = pin.Quaternion(np.asarray(orientation, dtype=float)).toRotationMatrix()
     transform[:3, 3] = position
     return transform
