@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -65,11 +65,17 @@ def _pose_values(pose: np.ndarray) -> list[float]:
     return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
 
 
-def reach_with_swaps(hand, plan, pose_values):
+def reach_with_swaps(hand, plan, pose_values, settings=None):
     """Grasps in rank order; when none is reachable, each again with fingers 1 and 2 swapped.
 
-    Returns (chosen report or None, every report, the grasp used, swapped?).
+    With ``settings`` (SimSettings) a reachable grasp must also be approachable:
+    every finger can open at least ``settings.approach_gap`` out of its contact
+    along a collision-free path (executor/approach.py); one that cannot is
+    reported unreachable with that reason and the next grasp is tried.
+    Returns (chosen report or None, every report, the grasp used, swapped?, the
+    chosen grasp's approach or None).
     """
+    from executor.approach import retract
     from executor.reach import PlannedGrasp, assess, scene_for
 
     pose, scene = scene_for(plan, pose_values)
@@ -80,14 +86,23 @@ def reach_with_swaps(hand, plan, pose_values):
                 order = [1, 0, 2]
                 grasp = PlannedGrasp(grasp.index, grasp.points[order], grasp.normals[order])
             report = assess(hand, grasp, pose, scene)
+            approach = None
+            if report.reachable and settings is not None:
+                approach = retract(
+                    hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
+                    settings.approach_gap, scene,
+                )  # fmt: skip
+                if not approach.ok:
+                    report = replace(report, reachable=False, reason=approach.reason)
             tried.append((report, swapped))
             if report.reachable:
-                return report, tried, grasp, swapped
-    return None, tried, None, False
+                return report, tried, grasp, swapped, approach
+    return None, tried, None, False, None
 
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
+    from executor.disturbance_margin import disturbance_loads
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
     from executor.hand import default_hand, load_hand
@@ -127,10 +142,13 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
 
     t = time.perf_counter()
     hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
-    chosen, tried, grasp, swapped = reach_with_swaps(hand, parse_plan(plan_doc), _pose_values(pose))
+    chosen, tried, grasp, swapped, approach = reach_with_swaps(
+        hand, parse_plan(plan_doc), _pose_values(pose), scenario.settings
+    )
     reach_doc = reach_document(hand, chosen, [r for r, _ in tried])
     reach_doc["fingers_swapped"] = swapped
     reach_doc["tried_swapped"] = [s for _, s in tried]
+    reach_doc["approach"] = None if approach is None else approach.as_dict()
     _write(out / "reach.json", reach_doc)
     timing["reach"] = time.perf_counter() - t
     if chosen is None:
@@ -155,7 +173,12 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         gravity=gravity, f_min=scenario.f_min, f_max=scenario.f_max,
     )  # fmt: skip
     solution = solve_forces(problem)
-    _write(out / "forces.json", {**solution.as_dict(), "capacity": None})
+    loads = []
+    if solution.ok:
+        normal = np.array([finger.f_normal for finger in solution.fingers])
+        disturbances = scenario.settings.disturbances
+        loads = disturbance_loads(problem, normal, pose[:3, :3], disturbances)
+    _write(out / "forces.json", {**solution.as_dict(), "capacity": None, "disturbances": loads})
     timing["forces"] = time.perf_counter() - t
     if not solution.ok:
         return finish(f"forces {solution.status}: {solution.reason}", "forces")
@@ -170,11 +193,13 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     mesh = polyhedron.mesh
     to_execute = GraspToExecute(
         mesh, mass_properties(mesh, mass), scenario.mu, pose, chosen.q,
-        solution.forces, grasp.points, grasp.normals,
+        solution.forces, grasp.points, grasp.normals, approach,
     )  # fmt: skip
     cache = cache_dir if cache_dir is not None else scenario.path.parent / ".cache"
     simulated = simulate(hand, to_execute, scenario.settings, out_dir=out, cache_dir=cache)
     timing["simulate"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - started
     result.update(simulated.as_dict())
+    for load, peak in zip(loads, result["disturbances"], strict=True):
+        peak.update(load_squeeze=load["load_squeeze"], load_limit=load["load_limit"])
     return finish(simulated.reason, "simulate", held=simulated.held)

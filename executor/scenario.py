@@ -187,6 +187,13 @@ def load_scenario(path: str | Path) -> Scenario:
         log_every=int(execution.get("log_every", defaults.log_every)),
         disturbances=_disturbances(execution.get("disturbances", [])),
     )
+    for k, d in enumerate(settings.disturbances):
+        if d.start + d.duration > settings.hold_time + 1e-9:
+            raise InputError(
+                f"scenario key 'execution.disturbances[{k}]': it ends at "
+                f"{d.start + d.duration:g} s, after the hold phase (hold_time = "
+                f"{settings.hold_time:g} s)"
+            )
     mass = obj.get("mass")
     return Scenario(
         path=path,

@@ -3,10 +3,10 @@
 Phases (docs/execution.md):
 
 1. **settle** – the object rests on the table plane z = 0 with the hand at the
-   IK wrist pose, fingers open (each fingertip retracted ``open_distance``
-   along its contact's outward normal).
-2. **close** – position control (PyBullet's motors, effort-limited) from the
-   open configuration to the IK configuration.
+   IK wrist pose, fingers open (each fingertip walked up to ``open_distance``
+   out along its contact's outward normal, collision-free: executor/approach.py).
+2. **close** – position control (PyBullet's motors, effort-limited) back along
+   that path to ``approach_gap`` short of the contacts.
 3. **squeeze** – torque control: τ = J(q)ᵀ f(t) + g(q) + K_p (q* − q) − K_d q̇,
    f ramped from 0 to the QP's fingertip forces, g Pinocchio's gravity torques
    of the fingers at the palm's current pose, q* the IK configuration; every
@@ -32,14 +32,17 @@ import numpy as np
 import pinocchio as pin
 import trimesh
 
+from executor.approach import Approach, retract
 from executor.hand import Hand
-from executor.kinematics import fingertip_jacobians, fingertips
+from executor.hand_collision import Scene
+from executor.kinematics import fingertips
 from executor.sim_hand import HandBody, load_hand_body
 from executor.sim_log import StepLog, render_picture, start_state_logs, stop_state_logs
 from executor.sim_object import (
     MassProperties,
     create_object_body,
     pose_from_pybullet,
+    push,
     redirected_output,
 )
 from executor.torques import hand_torques
@@ -47,6 +50,10 @@ from executor.torques import hand_torques
 HELD_DISTANCE = 0.01
 HELD_ANGLE = math.radians(10.0)
 PHASES = ("settle", "close", "squeeze", "lift", "hold")
+PEAK_EVERY = 10
+"""Steps between two samples of the object's pose in the hand during hold (for the peaks)."""
+CONTACTS_EVERY = 10
+"""Steps between two looks at the hand's contacts (``touched``), besides the logged steps."""
 
 
 @dataclass(frozen=True)
@@ -96,6 +103,17 @@ class GraspToExecute:
     forces: np.ndarray
     points: np.ndarray
     normals: np.ndarray
+    approach: Approach | None = None
+
+
+def approach_for(hand: Hand, grasp: GraspToExecute, settings: SimSettings) -> Approach:
+    """The fingers' collision-free way in to the grasp (executor/approach.py)."""
+    rotation, translation = grasp.pose[:3, :3], grasp.pose[:3, 3]
+    scene = Scene.from_mesh(grasp.mesh.vertices @ rotation.T + translation, grasp.mesh.faces)
+    return retract(
+        hand, grasp.q, grasp.normals @ rotation.T, settings.open_distance,
+        settings.approach_gap, scene,
+    )  # fmt: skip
 
 
 @dataclass
@@ -106,8 +124,11 @@ class SimResult:
     reason: str | None
     phases: dict[str, dict] = field(default_factory=dict)
     touched_links: list[str] = field(default_factory=list)
+    touched: dict[str, dict] = field(default_factory=dict)
     fingers: list[dict] = field(default_factory=list)
-    convex: bool = True
+    approach: dict = field(default_factory=dict)
+    disturbances: list[dict] = field(default_factory=list)
+    collision_shape: str = "convex hull"
     steps: int = 0
     simulated_time: float = 0.0
     wall_time: float = 0.0
@@ -120,32 +141,17 @@ class SimResult:
             "reason": self.reason,
             "phases": self.phases,
             "touched_links": self.touched_links,
+            "touched": self.touched,
             "fingers": self.fingers,
-            "convex_shape": self.convex,
+            "approach": self.approach,
+            "disturbances": self.disturbances,
+            "collision_shape": self.collision_shape,
             "steps": self.steps,
             "simulated_time": self.simulated_time,
             "wall_time": self.wall_time,
             "phase_wall_times": self.phase_wall_times,
             "settings": self.settings,
         }
-
-
-def open_configuration(hand: Hand, q: np.ndarray, normals: np.ndarray, distance: float):
-    """q with every fingertip moved ``distance`` along −n_i (away from the object).
-
-    Damped least squares on the finger joints (wrist fixed), clipped to the limits.
-    """
-    start = fingertips(hand, q).centres
-    goal = start - distance * np.asarray(normals)
-    q = np.array(q, dtype=float)
-    for _ in range(60):
-        error = goal - fingertips(hand, q).centres
-        if np.abs(error).max() < 1e-4:
-            break
-        jac = fingertip_jacobians(hand, q)[:, :, 6:].reshape(9, -1)
-        step = jac.T @ np.linalg.solve(jac @ jac.T + 1e-4 * np.eye(9), error.reshape(-1))
-        q[7:] = np.clip(q[7:] + step, hand.lower, hand.upper)
-    return q
 
 
 def _relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -176,15 +182,16 @@ class _Run:
         plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
         self.table = p.createMultiBody(0, plane, physicsClientId=c)
         p.changeDynamics(self.table, -1, lateralFriction=grasp.mu, physicsClientId=c)
-        self.object, self.convex = create_object_body(
+        self.object, self.collision_shape = create_object_body(
             c, grasp.mesh, grasp.properties, grasp.mu, grasp.pose, cache
         )
         self.body_to_object = grasp.properties.body_from_object()
         wrist = hand.wrist_pose(grasp.q)
         self.wrist0 = wrist.homogeneous
-        normals_world = grasp.normals @ grasp.pose[:3, :3].T
-        self.q_open = open_configuration(hand, grasp.q, normals_world, settings.open_distance)
-        self.q_near = open_configuration(hand, grasp.q, normals_world, settings.approach_gap)
+        self.approach = grasp.approach
+        if self.approach is None:
+            self.approach = approach_for(hand, grasp, settings)
+        self.q_open = self.approach.q_open
         self.hand_body: HandBody = load_hand_body(c, hand, self.wrist0, self.q_open[7:])
         forces_world = grasp.forces @ grasp.pose[:3, :3].T
         points_world = grasp.points @ grasp.pose[:3, :3].T + grasp.pose[:3, 3]
@@ -200,8 +207,13 @@ class _Run:
                            settings.log_every)  # fmt: skip
         self.log_ids = [] if out_dir is None else start_state_logs(
             c, Path(out_dir), [self.hand_body.body, self.object])  # fmt: skip
-        self.touched: set[str] = set()
+        self.touched: dict[str, dict] = {}
+        self.phase = "settle"
         self.last_torques = np.zeros(9)
+        dt = settings.time_step
+        self.disturbance_steps = [
+            (round(d.start / dt), round(d.duration / dt)) for d in settings.disturbances
+        ]
 
     # -- state ------------------------------------------------------------------
     def object_pose(self) -> np.ndarray:
@@ -210,6 +222,10 @@ class _Run:
         )
         return pose_from_pybullet(position, orientation) @ self.body_to_object
 
+    def in_hand(self) -> np.ndarray:
+        """The object's pose in the palm frame (4x4)."""
+        return np.linalg.inv(self.hand_body.wrist()) @ self.object_pose()
+
     def finger_contacts(self) -> np.ndarray:
         """(3, 3) world force of each fingertip on the object; records every touching link."""
         forces = np.zeros((3, 3))
@@ -217,7 +233,11 @@ class _Run:
             bodyA=self.object, bodyB=self.hand_body.body, physicsClientId=self.client
         ):
             link = contact[4]
-            self.touched.add(self.hand_body.links[link])
+            if contact[9] > 0.0:  # a point within Bullet's contact threshold may carry nothing
+                touched = self.touched.setdefault(
+                    self.hand_body.links[link], {"first_phase": self.phase, "max_normal_force": 0.0}
+                )
+                touched["max_normal_force"] = max(touched["max_normal_force"], contact[9])
             force = contact[9] * np.asarray(contact[7])
             force += contact[10] * np.asarray(contact[11]) + contact[12] * np.asarray(contact[13])
             if link in self.hand_body.tip_links:
@@ -233,8 +253,8 @@ class _Run:
         )  # fmt: skip
 
     def torque_control(self, scale: float) -> None:
-        q_pin = self.hand_body.pinocchio_q()
         positions, velocities = self.hand_body.state()
+        q_pin = self.hand_body.pinocchio_q(positions)
         gravity = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
         tau = (
             scale * self.tau_ff
@@ -256,23 +276,22 @@ class _Run:
             forces=[0.0] * 9, physicsClientId=self.client,
         )  # fmt: skip
 
-    def apply_disturbances(self, t_hold: float) -> None:
-        for d in self.settings.disturbances:
-            if d.start <= t_hold < d.start + d.duration:
-                com = self.object_pose() @ np.append(self.grasp.properties.center_of_mass, 1.0)
-                frame, c = self.p.WORLD_FRAME, self.client
-                self.p.applyExternalForce(
-                    self.object, -1, list(d.force), com[:3].tolist(), frame, physicsClientId=c
-                )
-                self.p.applyExternalTorque(
-                    self.object, -1, list(d.torque), frame, physicsClientId=c
-                )
+    def apply_disturbances(self, k: int) -> None:
+        """The disturbances active at step k of the hold (re-applied every step)."""
+        steps = self.disturbance_steps
+        for (first, count), d in zip(steps, self.settings.disturbances, strict=True):
+            if first <= k < first + count:
+                push(self.client, self.object, d.force, d.torque)
 
     def step(self, phase: str) -> None:
+        self.phase = phase
         self.p.stepSimulation(physicsClientId=self.client)
         self.step_count += 1
         self.time += self.settings.time_step
-        if self.log.due(self.step_count):
+        logged = self.log.due(self.step_count)
+        if not logged and self.step_count % CONTACTS_EVERY == 0:
+            self.finger_contacts()  # the touched links, with or without a log
+        if logged:
             positions, _ = self.hand_body.state()
             pose = self.object_pose()
             self.log.write({
@@ -304,6 +323,7 @@ def simulate(
     try:
         n = {name: max(1, round(getattr(settings, f"{name}_time") / dt)) for name in PHASES}
         samples: dict[str, np.ndarray] = {}
+        peaks = _Peaks(run.disturbance_steps, n["hold"])
         run.position_control(run.q_open[7:])
         for phase in PHASES:
             wall = time.perf_counter()
@@ -314,7 +334,7 @@ def simulate(
             for k in range(n[phase]):
                 s = (k + 1) / n[phase]
                 if phase == "close":
-                    run.position_control(run.q_open[7:] + s * (run.q_near[7:] - run.q_open[7:]))
+                    run.position_control(run.approach.closing(s)[7:])
                 elif phase == "squeeze":
                     run.torque_control(min(1.0, 2.0 * s))
                 elif phase in ("lift", "hold"):
@@ -324,10 +344,12 @@ def simulate(
                     wrist[2, 3] += settings.lift_height * 0.5 * (1.0 - math.cos(math.pi * s))
                     run.hand_body.move_to(wrist)
                 if phase == "hold":
-                    run.apply_disturbances(k * dt)
+                    run.apply_disturbances(k)
                 run.step(phase)
                 if phase in ("squeeze", "hold") and k >= n[phase] // 2:
                     forces_sum += run.finger_contacts()
+                if phase == "hold" and (k + 1) % PEAK_EVERY == 0:
+                    peaks.record(k, run.in_hand(), samples["squeeze_in_hand"])
             world1, wrist1 = run.object_pose(), run.hand_body.wrist()
             in_hand0, in_hand1 = np.linalg.inv(wrist0) @ world0, np.linalg.inv(wrist1) @ world1
             moved, turned = _relative(world0, world1)
@@ -340,6 +362,8 @@ def simulate(
                 "relative_to_hand_deg": math.degrees(slid_angle),
                 "object_xyz_end": world1[:3, 3],
             }
+            if phase == "hold":
+                phases[phase].update(peaks.hold())
             if phase in ("squeeze", "hold"):
                 samples[phase] = forces_sum / (n[phase] - n[phase] // 2)
             samples[f"{phase}_in_hand"] = in_hand1
@@ -351,6 +375,7 @@ def simulate(
     finally:
         run.close()
     result.phases, result.phase_wall_times = phases, walls
+    result.disturbances = peaks.disturbances(settings.disturbances)
     result.steps, result.simulated_time = run.step_count, run.time
     result.wall_time = time.perf_counter() - started
     result.settings = {
@@ -360,6 +385,47 @@ def simulate(
         "bandwidth": settings.bandwidth, "damping_ratio": settings.damping_ratio,
     }  # fmt: skip
     return result
+
+
+class _Peaks:
+    """Largest motion of the object in the hand (from its pose at the end of squeeze) in hold.
+
+    Over the whole hold, and per disturbance from its first step until the next
+    disturbance starts (or the hold ends).
+    """
+
+    def __init__(self, windows: list[tuple[int, int]], hold_steps: int) -> None:
+        starts = sorted({first for first, _ in windows} | {hold_steps})
+        self.windows = [(first, min(s for s in starts if s > first)) for first, _ in windows]
+        self.whole = [0.0, 0.0]
+        self.each = [[0.0, 0.0] for _ in windows]
+
+    def record(self, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
+        distance, angle = _relative(reference, in_hand)
+        for peak, inside in [(self.whole, True)] + [
+            (self.each[i], a <= k < b) for i, (a, b) in enumerate(self.windows)
+        ]:
+            if inside:
+                peak[0], peak[1] = max(peak[0], distance), max(peak[1], angle)
+
+    def hold(self) -> dict:
+        return {
+            "max_relative_to_hand": self.whole[0],
+            "max_relative_to_hand_deg": math.degrees(self.whole[1]),
+        }
+
+    def disturbances(self, disturbances) -> list[dict]:
+        return [
+            {
+                "force": list(d.force),
+                "torque": list(d.torque),
+                "start": d.start,
+                "duration": d.duration,
+                "max_relative_to_hand": peak[0],
+                "max_relative_to_hand_deg": math.degrees(peak[1]),
+            }
+            for d, peak in zip(disturbances, self.each, strict=True)
+        ]
 
 
 def _tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.ndarray:
@@ -397,6 +463,8 @@ def _verdict(run: _Run, samples: dict, phases: dict) -> SimResult:
         held=held,
         reason=reason,
         touched_links=sorted(run.touched),
+        touched=dict(sorted(run.touched.items())),
         fingers=fingers,
-        convex=run.convex,
+        approach=run.approach.as_dict(),
+        collision_shape=run.collision_shape,
     )

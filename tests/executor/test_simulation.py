@@ -84,3 +84,122 @@ def test_without_the_squeeze_the_box_stays_on_the_table(box_grasp):
     assert not result.held
     assert "dropped" in result.reason
     assert result.phases["hold"]["object_xyz_end"][2] < 0.03  # never left the table
+
+
+# -- disturbances: a force through the centre of mass and a torque, world frame --------------
+
+
+@pytest.fixture()
+def free_body():
+    """A free-floating 3 x 2 x 1 box (no gravity, no damping) at a tilted pose away from 0."""
+    from executor.sim_object import create_object_body, redirected_output
+
+    with redirected_output(Path("/dev/null")):
+        import pybullet as p
+    client = p.connect(p.DIRECT)
+    p.setGravity(0, 0, 0, physicsClientId=client)
+    p.setPhysicsEngineParameter(fixedTimeStep=1e-3, physicsClientId=client)
+    mesh = trimesh.creation.box((0.06, 0.04, 0.02))
+    properties = mass_properties(mesh, 0.3)
+    pose = trimesh.transformations.euler_matrix(0.7, -0.4, 1.1)
+    pose[:3, 3] = [0.4, -0.2, 0.3]
+    body, _ = create_object_body(client, mesh, properties, 0.5, pose, Path("/tmp"))
+    p.changeDynamics(body, -1, linearDamping=0, angularDamping=0, physicsClientId=client)
+    yield p, client, body, properties
+    p.disconnect(client)
+
+
+def _push_for(p, client, body, force, torque, steps):
+    from executor.sim_object import push
+
+    for _ in range(steps):
+        push(client, body, force, torque)  # cleared by every step: applied before each one
+        p.stepSimulation(physicsClientId=client)
+    linear, angular = p.getBaseVelocity(body, physicsClientId=client)
+    return np.array(linear), np.array(angular)
+
+
+def test_a_force_through_the_centre_of_mass_gives_dv_f_t_over_m_and_no_spin(free_body):
+    p, client, body, properties = free_body
+    force, steps = np.array([0.6, -0.3, 0.15]), 200  # 0.2 s
+    linear, angular = _push_for(p, client, body, force, [0, 0, 0], steps)
+    assert linear == pytest.approx(force * steps * 1e-3 / properties.mass, rel=1e-9, abs=1e-12)
+    # applied anywhere but at the centre of mass (e.g. posObj in the wrong frame) it would spin
+    assert np.linalg.norm(angular) < 1e-9
+
+
+def test_a_world_torque_gives_angular_momentum_tau_t_about_the_world_axis(free_body):
+    p, client, body, properties = free_body
+    torque, steps = np.array([0.002, 0.0, 0.0]), 200
+    linear, angular = _push_for(p, client, body, [0, 0, 0], torque, steps)
+    _, orientation = p.getBasePositionAndOrientation(body, physicsClientId=client)
+    rotation = np.array(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+    inertia_world = rotation @ np.diag(properties.principal_moments) @ rotation.T
+    momentum = inertia_world @ angular
+    # along world x (a torque taken in the body frame would give R_WB tau, far off x)
+    assert momentum == pytest.approx(torque * steps * 1e-3, rel=2e-3, abs=2e-3 * 4e-4)
+    assert np.linalg.norm(linear) < 1e-12
+
+
+def test_disturbance_steps_are_counted_from_the_hold(box_grasp):
+    from executor.simulation import Disturbance
+
+    hand, grasp = box_grasp
+    settings = SimSettings(
+        hold_time=0.2, lift_height=0.04, lift_time=0.4,
+        disturbances=(Disturbance(force=(0, 0, -30.0), start=0.05, duration=0.1),),
+    )  # fmt: skip
+    result = simulate(hand, grasp, settings)
+    assert not result.held and "dropped" in result.reason  # 30 N down tears the box out
+    (record,) = result.disturbances
+    assert record["start"] == 0.05 and record["max_relative_to_hand"] > 0.01
+
+
+# -- the object's collision shape -------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("mesh", "pieces"), [("l_extrusion.obj", 2), ("paper_example.obj", 3)])
+def test_concave_objects_are_cut_into_exact_convex_pieces(mesh, pieces):
+    from executor.sim_object import _is_convex, convex_pieces
+
+    original = trimesh.load(ROOT / "scenarios" / "objects" / mesh)
+    parts = convex_pieces(original)
+    assert len(parts) == pieces and all(_is_convex(part) for part in parts)
+    assert sum(part.volume for part in parts) == pytest.approx(original.volume, rel=1e-9)
+    # the pieces' union is the object: a point is inside one piece iff inside the object
+    points = np.random.default_rng(0).uniform(*original.bounds, size=(2000, 3))
+    inside = np.any([part.contains(points) for part in parts], axis=0)
+    assert np.mean(inside == original.contains(points)) > 0.999
+
+
+def test_pybullet_sees_the_l_extrusions_notch(tmp_path):
+    """Distances from PyBullet equal the true ones less its 1 mm collision margin (V-HACD: not)."""
+    from executor.sim_object import create_object_body, redirected_output
+
+    with redirected_output(Path("/dev/null")):
+        import pybullet as p
+    mesh = trimesh.load(ROOT / "scenarios" / "objects" / "l_extrusion.obj")
+    client = p.connect(p.DIRECT)
+    try:
+        body, shape = create_object_body(
+            client, mesh, mass_properties(mesh, 0.1), 0.5, np.eye(4), tmp_path
+        )
+        assert shape == "exact convex pieces"
+        probe = p.createMultiBody(
+            0, p.createCollisionShape(p.GEOM_SPHERE, radius=1e-4, physicsClientId=client),
+            physicsClientId=client,
+        )  # fmt: skip
+        points = np.random.default_rng(1).uniform(mesh.bounds[0] - 0.01, mesh.bounds[1] + 0.01,
+                                                  size=(300, 3))  # fmt: skip
+        true = -trimesh.proximity.signed_distance(mesh, points)
+        errors = []
+        for point, distance in zip(points, true, strict=True):
+            if 0 < distance < 0.02:
+                p.resetBasePositionAndOrientation(probe, point.tolist(), [0, 0, 0, 1],
+                                                  physicsClientId=client)  # fmt: skip
+                closest = p.getClosestPoints(body, probe, 0.1, physicsClientId=client)
+                errors.append(min(c[8] for c in closest) - distance)
+        assert len(errors) > 20
+        assert np.allclose(errors, -0.0011, atol=1e-4)  # margin 1 mm + the probe's 0.1 mm
+    finally:
+        p.disconnect(client)
