@@ -1,4 +1,5 @@
-"""End to end: a short box scenario is held; the too-heavy one stops at the forces, with why."""
+"""End to end: short box and tetrahedron scenarios are held through a push; the too-heavy one
+stops at the forces and the pushed-too-hard one is dropped, each with why."""
 
 from __future__ import annotations
 
@@ -14,20 +15,24 @@ ROOT = Path(__file__).resolve().parents[2]
 OBJECTS = ROOT / "scenarios" / "objects"
 
 
-def _short(tmp_path: Path, mesh: str, extra: str = "") -> Path:
+def _short(tmp_path: Path, mesh: str, extra: str = "", execution: str = "") -> Path:
     path = tmp_path / f"{Path(mesh).stem}.toml"
     path.write_text(
         f'name = "short"\n[object]\nmesh = "{(OBJECTS / mesh).as_posix()}"\n{extra}'
-        "[execution]\nhold_time = 0.3\nlift_height = 0.05\n"
+        f"[execution]\nhold_time = 0.3\nlift_height = 0.05\n{execution}"
     )
     return path
+
+
+PUSH = "disturbances = [{force = [-0.8, 0, 0], start = 0.05, duration = 0.15}]\n"
+"""The shipped box scenario's lateral push (half its squeeze capacity), shortened."""
 
 
 @pytest.fixture(scope="module")
 def box_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("box")
     out = tmp / "out"
-    code = main(["run", str(_short(tmp, "box.obj")), "--out", str(out)])
+    code = main(["run", str(_short(tmp, "box.obj", execution=PUSH)), "--out", str(out)])
     return code, out
 
 
@@ -44,6 +49,9 @@ def test_box_is_held_and_every_file_is_written(box_run):
     assert result["phases"]["lift"]["object_displacement"] == pytest.approx(0.05, abs=0.005)
     assert result["phases"]["hold"]["relative_to_hand"] < 0.002
     assert {"f1_tip", "f2_tip", "th_tip"} <= set(result["touched_links"])
+    (push,) = result["disturbances"]
+    assert 0 < push["load_squeeze"] < 1  # within what the planned forces resist
+    assert 0 < push["max_relative_to_hand"] < 0.005
     for finger in result["fingers"]:
         planned, measured = (
             np.array(finger["planned_force"]),
@@ -81,3 +89,50 @@ def test_too_heavy_scenario_is_infeasible_with_the_reason(tmp_path, capsys):
     result = json.loads((tmp_path / "result.json").read_text())
     assert result["held"] is False and result["stage"] == "forces"
     assert "too low" in result["reason"]
+
+
+def test_tetrahedron_is_held_by_its_fingertips_alone(tmp_path):
+    """The thumb's distal joint is 4 deg from its limit at the grasp: the approach must not
+    swing the thumb round (it once started 83 mm from its contact and swept its distal
+    phalanx through the object, which was then pushed out of the hand)."""
+    push = "disturbances = [{force = [0, 0.2, 0], start = 0.05, duration = 0.15}]\n"
+    path = _short(tmp_path, "tetrahedron.stl", execution=push)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    result = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert result["held"] and set(result["touched_links"]) == {"f1_tip", "f2_tip", "th_tip"}
+    approach = result["approach"]
+    assert approach["ok"] and min(approach["retraction_mm"]) > 5.0
+    assert approach["stopped"][2] != "retracted"  # the thumb cannot open the full 20 mm
+    assert result["phases"]["close"]["relative_to_hand"] < 1e-4  # nothing touched it closing
+
+
+def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
+    """Fingers that cannot open 15 cm out of their contacts: the reach stage says so."""
+    from executor.hand import default_hand
+    from executor.reach import parse_plan
+    from executor.run import reach_with_swaps, support_faces_at
+    from executor.simulation import SimSettings
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.planner import plan
+    from fcgrasp.report import plan_document
+
+    polyhedron = load_polyhedron(OBJECTS / "tetrahedron.stl")
+    polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, np.eye(4)))
+    document = {"schema": 1, **plan_document(plan(polyhedron, 0.5))}
+    settings = SimSettings(open_distance=0.15, approach_gap=0.15)
+    chosen, tried, *_ = reach_with_swaps(default_hand(), parse_plan(document), None, settings)
+    assert chosen is None
+    first, swapped = tried[0]
+    assert not swapped and first.reason.startswith("no clear approach: finger 1 retracts only")
+
+
+def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
+    code = main(["run", str(ROOT / "scenarios" / "push_too_hard.toml"), "--out", str(tmp_path)])
+    assert code == 1
+    assert "dropped" in capsys.readouterr().out
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["stage"] == "simulate" and not result["held"]
+    (push,) = result["disturbances"]
+    assert push["load_squeeze"] > 5  # 5 times what the planned squeeze resists
+    assert push["max_relative_to_hand"] > 0.01
+    assert result["phases"]["lift"]["relative_to_hand"] < 0.002  # held until the push

@@ -36,6 +36,16 @@ def test_every_shipped_scenario_loads():
         assert load_scenario(path).mesh.is_file(), path
 
 
+def test_every_shipped_scenario_meant_to_hold_has_a_push_and_a_twist():
+    meant_to_fail = {"too_heavy", "push_too_hard"}
+    for path in SCENARIOS.glob("*.toml"):
+        if path.stem in meant_to_fail:
+            continue
+        disturbances = load_scenario(path).settings.disturbances
+        assert any(any(d.force) for d in disturbances), path
+        assert any(any(d.torque) for d in disturbances), path
+
+
 def test_pose_and_disturbances(tmp_path):
     path = _write(
         tmp_path,
@@ -62,6 +72,11 @@ def test_pose_and_disturbances(tmp_path):
         ('[object]\nmesh = "no_such.stl"\n', "object.mesh"),
         (f"[object]\n{MESH}\npose = 'upright'\n", "object.pose"),
         (f"[object]\n{MESH}\n[execution]\ndisturbances = [{{force = [1, 2]}}]\n", "force"),
+        (
+            f"[object]\n{MESH}\n[execution]\nhold_time = 1.0\n"
+            "disturbances = [{force = [1, 0, 0], start = 0.8, duration = 0.5}]\n",
+            "execution.disturbances",
+        ),
     ],
 )
 def test_bad_scenarios_name_the_key(tmp_path, text, key):
