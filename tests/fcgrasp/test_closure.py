@@ -5,8 +5,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from lp_margin import closure_margin
+from scipy.spatial import ConvexHull, QhullError
 
-from fcgrasp.closure import check_force_closure, contact_wrenches
+from fcgrasp.closure import check_force_closure, contact_wrenches, hull_equations
 from fcgrasp.errors import InputError
 
 COM = np.zeros(3)
@@ -102,3 +103,30 @@ def test_flag_agrees_with_linear_program(raw_points, raw_normals, mu):
 def test_bad_input_raises_input_error(points, normals, mu, message):
     with pytest.raises(InputError, match=message):
         check_force_closure(points, normals, mu, COM, RHO)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    st.lists(st.floats(-1, 1), min_size=9, max_size=9),
+    st.lists(st.floats(-1, 1), min_size=9, max_size=9),
+    st.floats(0.05, 1.0),
+    st.integers(0, 2),
+)
+def test_fast_hull_gives_the_merged_hulls_epsilon(raw_points, raw_normals, mu, degenerate):
+    """The unmerged Qhull hull (or its fallback) has the nearest facet of Qhull's default hull."""
+    points = 0.03 * np.array(raw_points).reshape(3, 3)
+    normals = np.array(raw_normals).reshape(3, 3)
+    assume((np.linalg.norm(normals, axis=1) > 1e-3).all())
+    if degenerate == 1:  # collinear contacts
+        points[2] = 0.5 * (points[0] + points[1])
+    elif degenerate == 2:  # an antipodal pair
+        normals[1] = -normals[0]
+    wrenches = contact_wrenches(points, normals, mu, COM, RHO)
+    assume(np.linalg.matrix_rank(wrenches, tol=1e-10) == 6)
+    try:
+        merged = ConvexHull(wrenches).equations
+    except QhullError:
+        assume(False)
+    fast = hull_equations(wrenches)
+    assert -fast[:, -1].min() == pytest.approx(-merged[:, -1].min(), abs=1e-12)
+    assert (wrenches @ fast[:, :-1].T + fast[:, -1]).max() <= 1e-9
