@@ -22,14 +22,24 @@ class StepLog:
         return self._file is not None and step % self.every == 0
 
     def write(self, record: dict) -> None:
-        """Append one state (NumPy values allowed)."""
+        """Append one state (flat: NumPy arrays and numbers, rounded to 1e-9)."""
         if self._file is not None:
-            self._file.write(json.dumps(to_jsonable(record), separators=(",", ":")) + "\n")
+            flat = {key: _rounded(value) for key, value in record.items()}
+            self._file.write(json.dumps(flat, separators=(",", ":")) + "\n")
 
     def close(self) -> None:
         if self._file is not None:
             self._file.close()
             self._file = None
+
+
+def _rounded(value):
+    """A log value as JSON: arrays via one NumPy rounding (not element by element)."""
+    if isinstance(value, np.ndarray):
+        return (np.round(value, 9) + 0.0).tolist()  # + 0.0: no "-0.0"
+    if isinstance(value, float | np.floating):
+        return round(float(value), 12) + 0.0
+    return to_jsonable(value)
 
 
 def start_state_logs(client: int, out_dir: Path, bodies: list[int]) -> list[int]:

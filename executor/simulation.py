@@ -283,22 +283,25 @@ class _Run:
             if first <= k < first + count:
                 push(self.client, self.object, d.force, d.torque)
 
-    def step(self, phase: str) -> None:
+    def step(self, phase: str) -> np.ndarray | None:
+        """One simulation step; the fingertip forces when the contacts were looked at."""
         self.phase = phase
         self.p.stepSimulation(physicsClientId=self.client)
         self.step_count += 1
         self.time += self.settings.time_step
         logged = self.log.due(self.step_count)
-        if not logged and self.step_count % CONTACTS_EVERY == 0:
-            self.finger_contacts()  # the touched links, with or without a log
+        forces = None
+        if logged or self.step_count % CONTACTS_EVERY == 0:
+            forces = self.finger_contacts()  # and the touched links, with or without a log
         if logged:
             positions, _ = self.hand_body.state()
             pose = self.object_pose()
             self.log.write({
                 "t": self.time, "phase": phase, "object_xyz": pose[:3, 3],
                 "object_R": pose[:3, :3], "joints": positions, "torques": self.last_torques,
-                "finger_forces": self.finger_contacts(),
+                "finger_forces": forces,
             })  # fmt: skip
+        return forces
 
     def close(self) -> None:
         self.log.close()
@@ -330,7 +333,7 @@ def simulate(
             world0, wrist0 = run.object_pose(), run.hand_body.wrist()
             if phase == "squeeze":
                 run.release_motors()
-            forces_sum = np.zeros((3, 3))
+            forces_sum, force_samples = np.zeros((3, 3)), 0
             for k in range(n[phase]):
                 s = (k + 1) / n[phase]
                 if phase == "close":
@@ -345,9 +348,9 @@ def simulate(
                     run.hand_body.move_to(wrist)
                 if phase == "hold":
                     run.apply_disturbances(k)
-                run.step(phase)
-                if phase in ("squeeze", "hold") and k >= n[phase] // 2:
-                    forces_sum += run.finger_contacts()
+                forces = run.step(phase)
+                if forces is not None and phase in ("squeeze", "hold") and k >= n[phase] // 2:
+                    forces_sum, force_samples = forces_sum + forces, force_samples + 1
                 if phase == "hold" and (k + 1) % PEAK_EVERY == 0:
                     peaks.record(k, run.in_hand(), samples["squeeze_in_hand"])
             world1, wrist1 = run.object_pose(), run.hand_body.wrist()
@@ -365,7 +368,7 @@ def simulate(
             if phase == "hold":
                 phases[phase].update(peaks.hold())
             if phase in ("squeeze", "hold"):
-                samples[phase] = forces_sum / (n[phase] - n[phase] // 2)
+                samples[phase] = forces_sum / max(1, force_samples)
             samples[f"{phase}_in_hand"] = in_hand1
             samples[f"{phase}_tips"] = _tips_in_object(hand, run.hand_body.pinocchio_q(), world1)
             walls[phase] = time.perf_counter() - wall
