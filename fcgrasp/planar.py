@@ -35,7 +35,7 @@ def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: flo
     """
     points = np.asarray(points, dtype=float)
     x, y = points[:, 0], points[:, 1]
-    area = 0.5 * abs(float(x @ np.roll(y, -1) - y @ np.roll(x, -1)))
+    area = 0.5 * abs(float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0]))
     if area > tol:
         return Polygon(points, [np.asarray(h, dtype=float) for h in holes])
     return MultiPoint(points).convex_hull

@@ -46,10 +46,9 @@ class Face:
         """
         outward = -self.normal
         seed = np.eye(3)[int(np.argmin(np.abs(outward)))]
-        u = np.cross(seed, outward)
-        u /= np.linalg.norm(u)
-        v = np.cross(outward, u)
-        return np.array([u, v, outward])
+        u = _cross(seed, outward)
+        u /= np.sqrt(u @ u)
+        return np.array([u, _cross(outward, u), outward])
 
     @cached_property
     def affine(self) -> np.ndarray:
@@ -72,12 +71,9 @@ class Face:
         is split into its triangles. The planner's region kernel
         (:mod:`fcgrasp.convex`) works piece by piece.
         """
-        outline = self.to_2d(self.vertices)
-        edges = np.roll(outline, -1, axis=0) - outline
-        turns = edges[:, 0] * np.roll(edges[:, 1], -1) - edges[:, 1] * np.roll(edges[:, 0], -1)
-        scale = float(np.abs(edges).max()) ** 2
-        if not self.holes and (turns >= -1e-12 * scale).all():
-            return ([(float(x), float(y)) for x, y in outline],)
+        outline = list(map(tuple, self.to_2d(self.vertices).tolist()))
+        if not self.holes and _is_convex(outline):
+            return (outline,)
         pieces = []
         for triangle in self.to_2d(self.triangles.reshape(-1, 3)).reshape(-1, 3, 2):
             (ax, ay), (bx, by), (cx, cy) = triangle
@@ -85,6 +81,21 @@ class Face:
             corners = triangle if turn >= 0 else triangle[::-1]
             pieces.append([(float(x), float(y)) for x, y in corners])
         return tuple(pieces)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The cross product of two 3-vectors (np.cross is slow on single vectors)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+def _is_convex(ring: list[tuple[float, float]]) -> bool:
+    """Does a counter-clockwise ring turn left (or go straight) at every vertex?"""
+    edges = [(q[0] - p[0], q[1] - p[1]) for p, q in zip(ring, ring[1:] + ring[:1], strict=True)]
+    scale = max(max(abs(x), abs(y)) for x, y in edges) ** 2
+    turns = (a[0] * b[1] - a[1] * b[0] for a, b in zip(edges, edges[1:] + edges[:1], strict=True))
+    return all(turn >= -1e-12 * scale for turn in turns)
 
 
 @dataclass(frozen=True, eq=False)
