@@ -110,6 +110,10 @@ def test_band_hull_and_extent_match_shapely(data, angle, lo, width):
 def test_chord_contains_and_exit_match_shapely(data, point, angle):
     polygon = random_convex(data, "polygon")
     direction = (math.cos(angle), math.sin(angle))
+    # A line within rounding of an edge's direction is cut differently by shapely's rounded ends.
+    edges = np.diff(np.array([*polygon, polygon[0]]), axis=0)
+    sines = np.abs(edges @ [-direction[1], direction[0]]) / np.linalg.norm(edges, axis=1)
+    assume(sines.min() > 1e-9)
     region = Polygon(polygon)
     line = LineString(
         [np.subtract(point, np.multiply(direction, 9)), np.add(point, np.multiply(direction, 9))]
@@ -140,8 +144,8 @@ def test_inset_is_the_set_at_least_the_distance_inside(data, distance):
     theirs = Polygon(polygon).buffer(-distance, join_style="mitre")
     boundary = Polygon(polygon).boundary
     assert all(boundary.distance(Point(p)) >= distance - 1e-9 for p in ours)
-    if not theirs.is_empty:
-        assert ours and theirs.difference(planar.from_convex(ours)).area <= 1e-9
+    corners = shapely.get_coordinates(theirs)  # GEOS's difference of two equal polygons can fail
+    assert all(convex.contains(ours, corner, 1e-9) for corner in corners)
 
 
 @settings(max_examples=100, deadline=None)
@@ -157,6 +161,11 @@ def test_line_pieces_match_shapely_on_non_convex_polygons(data, point, angle):
     assume(polygons)  # shapely cuts a sliver of area 1e-212 as if the whole line were inside
     rings = [list(r.coords) for p in polygons for r in (p.exterior, *p.interiors)]
     direction = (math.cos(angle), math.sin(angle))
+    # Along an edge, shapely counts the edge and the even-odd rule counts it on one side only.
+    edges = np.concatenate([np.diff(np.array(ring), axis=0) for ring in rings])
+    edges = edges[np.linalg.norm(edges, axis=1) > 0]
+    sines = np.abs(edges @ [-direction[1], direction[0]]) / np.linalg.norm(edges, axis=1)
+    assume(sines.min() > 1e-9)
     total = sum(hi - lo for lo, hi in planar.line_pieces(rings, point, direction))
     far = np.multiply(direction, 9)
     line = LineString([np.subtract(point, far), np.add(point, far)])
