@@ -6,13 +6,11 @@ points drawn independently and uniformly by area over the contactable faces
 closure test as the heuristic's grasps (:func:`fcgrasp.closure.check_force_closure`,
 same μ, cone edges m and torque scale ρ), one triple at a time, seeded.
 
-For every shipped object (``scenarios/objects/*.stl|obj|ply|off``, μ = 0.5)
-and the paper's example (``scenarios/objects/paper_example.obj``, μ = 0.36, or,
-while that file is not shipped, a stand-in: a regular heptagonal prism of
-32 cm² section and 4 cm height, the paper's 9 faces), the table gives:
+For every shipped object (``scenarios/objects/*.stl|obj|ply|off``, μ = 0.5;
+the paper's example ``paper_example.obj`` at μ = 0.36), the table gives:
 
 - ``heuristic (ms)``: :func:`fcgrasp.planner.plan` with ``top_k=1`` on a freshly
-  loaded polyhedron (face polygon cache cleared), median of ``--repeats`` runs
+  loaded polyhedron (face caches cleared), median of ``--repeats`` runs
   and of one more run after each sampler seed (interleaved, so that the
   machine's changing load affects both sides of the ratio alike);
 - ``ε heur``: the ε of its verified grasp;
@@ -39,16 +37,14 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from fcgrasp import shapes
 from fcgrasp.closure import DEFAULT_CONE_EDGES, check_force_closure
-from fcgrasp.frames import face_polygon
+from fcgrasp.frames import face_polygon, face_rings
 from fcgrasp.loading import load_polyhedron
 from fcgrasp.planner import plan
 from fcgrasp.polyhedron import Polyhedron
@@ -133,6 +129,7 @@ def heuristic_runs(path: Path, mu: float, repeats: int):
     for _ in range(repeats):
         polyhedron = load_polyhedron(path)
         face_polygon.cache_clear()
+        face_rings.cache_clear()
         start = CLOCK()
         result = plan(polyhedron, mu, top_k=1)
         times.append(CLOCK() - start)
@@ -158,21 +155,11 @@ def median_time(work, path: Path, repeats: int) -> float:
     for _ in range(repeats):
         polyhedron = load_polyhedron(path)
         face_polygon.cache_clear()
+        face_rings.cache_clear()
         start = CLOCK()
         work(polyhedron)
         times.append(CLOCK() - start)
     return statistics.median(times)
-
-
-def paper_example(directory: Path) -> tuple[Path, str]:
-    """The paper's example file, or a heptagonal-prism stand-in written to ``directory``."""
-    if PAPER_EXAMPLE.is_file():
-        return PAPER_EXAMPLE, "paper_example"
-    area, sides = 32e-4, 7
-    radius = np.sqrt(2 * area / (sides * np.sin(2 * np.pi / sides)))
-    path = directory / "heptagonal_prism.obj"
-    shapes.prism(shapes.regular_polygon(sides, radius), 0.04).export(path)
-    return path, "heptagonal prism (stand-in)"
 
 
 def main() -> None:
@@ -187,49 +174,55 @@ def main() -> None:
     CLOCK = time.perf_counter if args.clock == "wall" else time.process_time
     print(f"clock: {args.clock} time; medians; sampler budget for ε: 10 x the heuristic's time\n")
 
-    with tempfile.TemporaryDirectory() as scratch:
-        paper_path, paper_name = paper_example(Path(scratch))
-        cases = [(p.stem, p, 0.5) for p in sorted(OBJECTS.iterdir()) if p.suffix in FORMATS]
-        cases = [c for c in cases if c[1] != PAPER_EXAMPLE] + [(paper_name, paper_path, 0.36)]
-        header = (
-            f"{'object':<28} {'mu':>4} {'heuristic (ms)':>14} {'ε heur':>7} {'sampler (ms)':>13} "
-            f"{'samples':>8} {'ε samp @10x':>12} {'found':>6} {'ratio':>7} {'closure (ms)':>12} "
-            f"{'bound':>6}"
+    shipped = [p for p in sorted(OBJECTS.iterdir()) if p.suffix in FORMATS and p != PAPER_EXAMPLE]
+    cases = [(p.stem, p, 0.5) for p in shipped] + [(PAPER_EXAMPLE.stem, PAPER_EXAMPLE, 0.36)]
+    header = (
+        f"{'object':<18} {'mu':>4} {'heuristic (ms)':>14} {'ε heur':>7} {'sampler (ms)':>13} "
+        f"{'samples':>8} {'ε samp @10x':>12} {'found':>6} {'ratio':>7} {'closure (ms)':>12} "
+        f"{'bound':>6}"
+    )
+    print(header)
+    print("-" * len(header))
+    reached = []
+    for name, path, mu in cases:
+        first, grasp = heuristic_runs(path, mu, args.repeats)
+        polyhedron = load_polyhedron(path)
+        eps_heur = grasp.closure.epsilon
+        t_closure = closure_seconds(polyhedron, grasp, mu)
+        # Interleave further heuristic runs with the sampler's seeds, so that a change
+        # in the machine's load affects both sides of the ratio alike.
+        heuristic_times, runs = [first], []
+        for seed in range(args.seeds):
+            runs.append(run_sampler(polyhedron, mu, seed, 10 * first, args.max_samples))
+            heuristic_times.append(heuristic_runs(path, mu, 1)[0])
+        t_heur = statistics.median(heuristic_times)
+        t_samp = statistics.median(r.first_seconds for r in runs)
+        capped = sum(not r.found for r in runs) > len(runs) // 2
+        samples = statistics.median(r.first_samples for r in runs)
+        eps_samp = statistics.median(r.best_epsilon for r in runs)
+        found = sum(r.best_epsilon > 0 for r in runs)
+        mark = ">" if capped else ""
+        if t_samp / t_heur >= RATIO_TARGET:
+            reached.append(name)
+        print(
+            f"{name:<18} {mu:>4} {1e3 * t_heur:>14.1f} {eps_heur:>7.4f} "
+            f"{mark + f'{1e3 * t_samp:.1f}':>13} {samples:>8.0f} {eps_samp:>12.4f} "
+            f"{f'{found}/{len(runs)}':>6} {mark + f'{t_samp / t_heur:.1f}':>7} "
+            f"{1e3 * t_closure:>12.2f} {t_samp / t_closure:>6.1f}"
         )
-        print(header)
-        print("-" * len(header))
-        for name, path, mu in cases:
-            first, grasp = heuristic_runs(path, mu, args.repeats)
-            polyhedron = load_polyhedron(path)
-            eps_heur = grasp.closure.epsilon
-            t_closure = closure_seconds(polyhedron, grasp, mu)
-            # Interleave further heuristic runs with the sampler's seeds, so that a change
-            # in the machine's load affects both sides of the ratio alike.
-            heuristic_times, runs = [first], []
-            for seed in range(args.seeds):
-                runs.append(run_sampler(polyhedron, mu, seed, 10 * first, args.max_samples))
-                heuristic_times.append(heuristic_runs(path, mu, 1)[0])
-            t_heur = statistics.median(heuristic_times)
-            t_samp = statistics.median(r.first_seconds for r in runs)
-            capped = sum(not r.found for r in runs) > len(runs) // 2
-            samples = statistics.median(r.first_samples for r in runs)
-            eps_samp = statistics.median(r.best_epsilon for r in runs)
-            found = sum(r.best_epsilon > 0 for r in runs)
-            mark = ">" if capped else ""
-            print(
-                f"{name:<28} {mu:>4} {1e3 * t_heur:>14.1f} {eps_heur:>7.4f} "
-                f"{mark + f'{1e3 * t_samp:.1f}':>13} {samples:>8.0f} {eps_samp:>12.4f} "
-                f"{f'{found}/{len(runs)}':>6} {mark + f'{t_samp / t_heur:.1f}':>7} "
-                f"{1e3 * t_closure:>12.2f} {t_samp / t_closure:>6.1f}"
-            )
+    print(
+        f"\nratio >= {RATIO_TARGET:.0f}: {len(reached)} of {len(cases)} objects"
+        f" ({', '.join(reached) or 'none'})"
+    )
 
-        t_select = median_time(lambda p: select_face_sets(p, 0.36), paper_path, args.repeats)
-        t_plan = median_time(lambda p: plan(p, 0.36, top_k=1), paper_path, args.repeats)
-        print(f"\n{paper_name}, mu = 0.36 (median of {args.repeats}, fresh polyhedron each run):")
-        for label, seconds in (("selection (select_face_sets)", t_select), ("whole plan", t_plan)):
-            verdict = "met" if 1e3 * seconds < PAPER_TARGET_MS else "MISSED"
-            target = f"target < {PAPER_TARGET_MS:.0f} ms: {verdict}"
-            print(f"  {label:<30} {1e3 * seconds:7.1f} ms  ({target})")
+    t_select = median_time(lambda p: select_face_sets(p, 0.36), PAPER_EXAMPLE, args.repeats)
+    t_plan = median_time(lambda p: plan(p, 0.36, top_k=1), PAPER_EXAMPLE, args.repeats)
+    runs = f"median of {args.repeats}, fresh polyhedron each run"
+    print(f"\n{PAPER_EXAMPLE.stem}, mu = 0.36 ({runs}):")
+    for label, seconds in (("selection (select_face_sets)", t_select), ("whole plan", t_plan)):
+        verdict = "met" if 1e3 * seconds < PAPER_TARGET_MS else "MISSED"
+        target = f"target < {PAPER_TARGET_MS:.0f} ms: {verdict}"
+        print(f"  {label:<30} {1e3 * seconds:7.1f} ms  ({target})")
 
 
 if __name__ == "__main__":

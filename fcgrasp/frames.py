@@ -2,11 +2,11 @@
 
 An auxiliary plane is given by two orthonormal 3-D axes; its 2-D coordinates
 of a point p are (p · x, p · y) (the plane's position along its normal does
-not matter for orthogonal projections). A region *on a face* is a shapely
-geometry in the face's own 2-D frame (:attr:`Face.frame`); the maps below take
-such regions to a plane and back. "The projection of a region of Π on A_i
-with direction normal to Π" (§3.2 steps 1.2, 2.3) is the part of the face
-whose orthogonal projection falls in that region: :func:`face_preimage`.
+not matter for orthogonal projections). A region *on a face* lives in the
+face's own 2-D frame (:attr:`Face.frame`); :class:`FaceMap` takes it to a plane
+and back, and :func:`project_face` gives a face's projection as a shapely
+region. :func:`face_polygon` and :func:`face_rings` give the face (optionally
+shrunk by the security distance) for §3.3's sections.
 """
 
 from __future__ import annotations
