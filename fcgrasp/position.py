@@ -5,6 +5,10 @@ verdict with the rejecting step, and for accepted sets the plane Π_s, framed
 so that its x axis is the direction of the line e_A1A2 that §3.3 needs
 (n_b^s, e or L_c, or n_2^s), and the auxiliary region F^s.
 
+The regions are faces' convex pieces clipped by bands, strips and swept
+regions (:mod:`fcgrasp.convex`); the double sets' hull-containment and ray
+tests, which run once or twice per plan, stay in shapely.
+
 Decisions where the paper is ambiguous (docs/planner.md):
 
 * "Projection with direction d of T on A" (step 2.2) sweeps T along −n_i^l:
@@ -107,8 +111,8 @@ def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | Non
 def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | None:
     """The nesting verdict from the fingers' projections on a plane parallel to A3.
 
-    Only fingers whose projected bounding boxes nest can nest, so the shapely
-    containment test runs for those alone.
+    Only fingers whose projected bounding boxes nest can nest, so the
+    containment test (:func:`_inside`) runs for those alone.
     """
     boxes = []
     for pieces in pieces_s[:2]:
