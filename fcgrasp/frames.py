@@ -20,7 +20,7 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
 from fcgrasp import convex, planar
-from fcgrasp.polyhedron import Face
+from fcgrasp.polyhedron import Face, cross
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,13 +58,6 @@ def frame_from_x(x: np.ndarray, normal: np.ndarray) -> PlaneFrame:
     return PlaneFrame(x=x, y=cross(normal, x))
 
 
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """The cross product of two 3-vectors (np.cross is slow on single vectors)."""
-    return np.array(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
-
-
 @lru_cache(maxsize=4096)
 def face_polygon(face: Face, shrink: float = 0.0) -> Polygon:
     """The face as a shapely polygon (with holes) in its own 2-D frame, optionally shrunk.
@@ -92,12 +85,6 @@ def face_rings(face: Face, shrink: float = 0.0) -> tuple[list[tuple[float, float
         if not polygon.is_empty
         for ring in (polygon.exterior, *polygon.interiors)
     )
-
-
-def face_map(face: Face, frame: PlaneFrame) -> tuple[np.ndarray, np.ndarray]:
-    """The affine map (M, t), q = M a + t, from face coordinates a to plane coordinates q."""
-    matrix = frame.project(face.frame[:2]).T  # columns: images of the face axes u, v
-    return matrix, frame.project(face.centroid)
 
 
 @dataclass(frozen=True)

@@ -1,13 +1,10 @@
-"""2-D regions of the auxiliary planes (shapely): bands, strips, sweeps, rays.
+"""2-D regions of the auxiliary planes in shapely, and line sections of face outlines.
 
-The paper's regions are built from a few shapes: the *strip* swept by a
-region moving along a direction (both ways: "the region limited by the two
-straight lines" with that direction through the region's extreme vertices),
-the *sweep* of a region along a ray (READING-NOTES point 3: "projection with
-direction d"), convex hulls, and distances from a point to a boundary along
-a ray. Unbounded strips are clipped to a square of half-size ``radius``
-around ``center``, chosen much larger than the object, so every region is a
-bounded shapely geometry.
+The planner's convex regions are :mod:`fcgrasp.convex` polygons; this module
+holds what is general: projections of faces that may be non-convex or seen
+edge-on, their containment, the conversion of convex polygons for figures,
+bands for drawing, and :func:`line_pieces`, the section of a polygon with
+holes by a line (§3.3's a_i).
 """
 
 from __future__ import annotations
@@ -16,7 +13,7 @@ import math
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, MultiPoint, Point, Polygon
+from shapely.geometry import LineString, MultiPoint, Polygon
 from shapely.geometry.base import BaseGeometry
 
 
@@ -81,25 +78,11 @@ def band(lo: float, hi: float, axis: np.ndarray, center: np.ndarray, radius: flo
     return Polygon(corners)
 
 
-def strip(geometry: BaseGeometry, direction: np.ndarray, center: np.ndarray, radius: float):
-    """The strip swept by ``geometry`` moving along ±``direction``; None when it has no width."""
-    axis = perpendicular(direction)
-    lo, hi = extent(geometry, axis)
-    return band(lo, hi, axis, center, radius) if hi > lo else None
-
-
 def common_interval(intervals: list[tuple[float, float]], tol: float) -> tuple[float, float] | None:
     """The intersection of closed intervals, or None when shorter than ``tol``."""
     lo = max(interval[0] for interval in intervals)
     hi = min(interval[1] for interval in intervals)
     return (lo, hi) if hi - lo > tol else None
-
-
-def sweep(geometry: BaseGeometry, direction: np.ndarray, length: float) -> BaseGeometry:
-    """The region swept by a convex geometry moved along the ray ``direction`` (unit)."""
-    shift = np.asarray(direction, dtype=float) * length
-    moved = shapely.affinity.translate(geometry, xoff=shift[0], yoff=shift[1])
-    return shapely.union(geometry, moved).convex_hull
 
 
 def line(point: np.ndarray, direction: np.ndarray, radius: float) -> LineString:
@@ -109,32 +92,9 @@ def line(point: np.ndarray, direction: np.ndarray, radius: float) -> LineString:
     return LineString([point - radius * d, point + radius * d])
 
 
-def exit_distance(region: BaseGeometry, origin: np.ndarray, through: np.ndarray, radius: float):
-    """Distance from ``origin`` to the region's boundary along the ray towards ``through``.
-
-    For a convex region and an interior origin, that is where the ray leaves
-    the region (the paper's d_2 and d_4). None when the direction is undefined.
-    """
-    origin = np.asarray(origin, dtype=float)
-    direction = np.asarray(through, dtype=float) - origin
-    if np.linalg.norm(direction) == 0:
-        return None
-    direction /= np.linalg.norm(direction)
-    ray = LineString([origin, origin + radius * direction])
-    hits = coordinates(ray.intersection(region.boundary))
-    if len(hits) == 0:
-        return None
-    return float(np.min(np.linalg.norm(hits - origin, axis=1)))
-
-
 def centroid(geometry: BaseGeometry) -> np.ndarray:
     """The centroid of a geometry as an array."""
     return np.asarray(geometry.centroid.coords[0])
-
-
-def contains_point(region: BaseGeometry, point: np.ndarray, tol: float) -> bool:
-    """Is the point inside the region or within ``tol`` of it?"""
-    return region.distance(Point(point)) <= tol
 
 
 def region_inside(inner: BaseGeometry, outer: BaseGeometry, area_tol: float) -> bool:

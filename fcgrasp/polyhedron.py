@@ -46,9 +46,9 @@ class Face:
         """
         outward = -self.normal
         seed = np.eye(3)[int(np.argmin(np.abs(outward)))]
-        u = _cross(seed, outward)
+        u = cross(seed, outward)
         u /= np.sqrt(u @ u)
-        return np.array([u, _cross(outward, u), outward])
+        return np.array([u, cross(outward, u), outward])
 
     @cached_property
     def affine(self) -> np.ndarray:
@@ -83,7 +83,7 @@ class Face:
         return tuple(pieces)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The cross product of two 3-vectors (np.cross is slow on single vectors)."""
     return np.array(
         [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
