@@ -51,7 +51,7 @@ HELD_DISTANCE = 0.01
 HELD_ANGLE = math.radians(10.0)
 PHASES = ("settle", "close", "squeeze", "lift", "hold")
 PEAK_EVERY = 10
-"""Steps between two samples of the object's pose in the hand during hold (for the peaks)."""
+"""Steps between two samples of the object's pose in the hand during lift and hold (peaks)."""
 CONTACTS_EVERY = 10
 """Steps between two looks at the hand's contacts (``touched``), besides the logged steps."""
 
@@ -351,8 +351,8 @@ def simulate(
                 forces = run.step(phase)
                 if forces is not None and phase in ("squeeze", "hold") and k >= n[phase] // 2:
                     forces_sum, force_samples = forces_sum + forces, force_samples + 1
-                if phase == "hold" and (k + 1) % PEAK_EVERY == 0:
-                    peaks.record(k, run.in_hand(), samples["squeeze_in_hand"])
+                if phase in ("lift", "hold") and (k + 1) % PEAK_EVERY == 0:
+                    peaks.record(phase, k, run.in_hand(), samples["squeeze_in_hand"])
             world1, wrist1 = run.object_pose(), run.hand_body.wrist()
             in_hand0, in_hand1 = np.linalg.inv(wrist0) @ world0, np.linalg.inv(wrist1) @ world1
             moved, turned = _relative(world0, world1)
@@ -365,8 +365,9 @@ def simulate(
                 "relative_to_hand_deg": math.degrees(slid_angle),
                 "object_xyz_end": world1[:3, 3],
             }
-            if phase == "hold":
-                phases[phase].update(peaks.hold())
+            if phase in ("lift", "hold"):
+                peaks.record(phase, n[phase], in_hand1, samples["squeeze_in_hand"])
+                phases[phase].update(peaks.of(phase))
             if phase in ("squeeze", "hold"):
                 samples[phase] = forces_sum / max(1, force_samples)
             samples[f"{phase}_in_hand"] = in_hand1
@@ -374,7 +375,7 @@ def simulate(
             walls[phase] = time.perf_counter() - wall
         if out_dir is not None:
             render_picture(run.client, Path(out_dir) / "grasp.png", run.object_pose()[:3, 3])
-        result = _verdict(run, samples, phases)
+        result = _verdict(run, samples, phases, peaks)
     finally:
         run.close()
     result.phases, result.phase_wall_times = phases, walls
@@ -391,30 +392,36 @@ def simulate(
 
 
 class _Peaks:
-    """Largest motion of the object in the hand (from its pose at the end of squeeze) in hold.
+    """Largest motion of the object in the hand (from its pose at the end of squeeze).
 
-    Over the whole hold, and per disturbance from its first step until the next
-    disturbance starts (or the hold ends).
+    Per phase (lift, hold), and per disturbance from its first hold step until
+    the next disturbance starts (or the hold ends).
     """
 
     def __init__(self, windows: list[tuple[int, int]], hold_steps: int) -> None:
         starts = sorted({first for first, _ in windows} | {hold_steps})
         self.windows = [(first, min(s for s in starts if s > first)) for first, _ in windows]
-        self.whole = [0.0, 0.0]
+        self.phases = {"lift": [0.0, 0.0], "hold": [0.0, 0.0]}
         self.each = [[0.0, 0.0] for _ in windows]
 
-    def record(self, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
+    def record(self, phase: str, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
+        """Step k of ``phase``: the object's pose in the hand against its squeeze-end pose."""
         distance, angle = _relative(reference, in_hand)
-        for peak, inside in [(self.whole, True)] + [
-            (self.each[i], a <= k < b) for i, (a, b) in enumerate(self.windows)
-        ]:
-            if inside:
-                peak[0], peak[1] = max(peak[0], distance), max(peak[1], angle)
+        peaks = [self.phases[phase]]
+        if phase == "hold":
+            peaks += [self.each[i] for i, (a, b) in enumerate(self.windows) if a <= k < b]
+        for peak in peaks:
+            peak[0], peak[1] = max(peak[0], distance), max(peak[1], angle)
 
-    def hold(self) -> dict:
+    @property
+    def largest(self) -> tuple[float, float]:
+        """(m, rad): the largest motion in the hand over lift and hold."""
+        return tuple(max(peak[i] for peak in self.phases.values()) for i in (0, 1))
+
+    def of(self, phase: str) -> dict:
         return {
-            "max_relative_to_hand": self.whole[0],
-            "max_relative_to_hand_deg": math.degrees(self.whole[1]),
+            "max_relative_to_hand": self.phases[phase][0],
+            "max_relative_to_hand_deg": math.degrees(self.phases[phase][1]),
         }
 
     def disturbances(self, disturbances) -> list[dict]:
@@ -437,17 +444,23 @@ def _tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.nd
     return centres @ inverse[:3, :3].T + inverse[:3, 3]
 
 
-def _verdict(run: _Run, samples: dict, phases: dict) -> SimResult:
-    distance, angle = _relative(samples["squeeze_in_hand"], samples["hold_in_hand"])
+def _verdict(run: _Run, samples: dict, phases: dict, peaks: _Peaks) -> SimResult:
+    """Held: the object stayed within the limits of its squeeze-end pose in the hand all
+    through lift and hold (sampled every :data:`PEAK_EVERY` steps and at each phase's end)."""
+    distance, angle = peaks.largest
     lifted = phases["hold"]["object_xyz_end"][2] - phases["settle"]["object_xyz_end"][2]
     held = distance < HELD_DISTANCE and angle < HELD_ANGLE
     reason = None
     if not held:
+        height = (
+            f"it ended {lifted * 1e3:.1f} mm above where it rested"
+            if lifted > 1e-3
+            else "it ended on the table"
+        )
         reason = (
-            f"dropped: the object moved {distance * 1e3:.1f} mm and {math.degrees(angle):.1f} deg "
-            f"relative to the hand between squeeze and the end of hold (limits "
-            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); "
-            f"it rose {lifted * 1e3:.1f} mm"
+            f"dropped: the object moved up to {distance * 1e3:.1f} mm and "
+            f"{math.degrees(angle):.1f} deg relative to the hand during lift and hold (limits "
+            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); {height}"
         )
     slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
     rotation = run.grasp.pose[:3, :3]

@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from executor.sim_object import mass_properties
-from executor.simulation import GraspToExecute, SimSettings, simulate
+from executor.simulation import GraspToExecute, SimSettings, _Peaks, simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -203,3 +203,26 @@ def test_pybullet_sees_the_l_extrusions_notch(tmp_path):
         assert np.allclose(errors, -0.0011, atol=1e-4)  # margin 1 mm + the probe's 0.1 mm
     finally:
         p.disconnect(client)
+
+
+def test_held_is_judged_on_the_largest_motion_in_lift_and_hold_not_only_at_the_end():
+    """A 15 mm excursion during the hold that comes back counts, as does one during the lift."""
+    peaks = _Peaks(windows=[(5, 10)], hold_steps=20)
+    reference = np.eye(4)
+    moved = np.eye(4)
+    moved[0, 3] = 0.015
+    peaks.record("lift", 3, np.eye(4), reference)
+    peaks.record("hold", 6, moved, reference)
+    peaks.record("hold", 19, np.eye(4), reference)
+    assert peaks.largest[0] == pytest.approx(0.015)
+    assert peaks.of("lift")["max_relative_to_hand"] == 0.0
+    assert peaks.disturbances([_Push()])[0]["max_relative_to_hand"] == pytest.approx(0.015)
+    turned = np.eye(4)
+    turned[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]  # 90 degrees about x
+    lift_only = _Peaks(windows=[], hold_steps=20)
+    lift_only.record("lift", 1, turned, reference)
+    assert lift_only.largest[1] == pytest.approx(np.pi / 2)
+
+
+class _Push:
+    force, torque, start, duration = (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, 0.1
