@@ -146,7 +146,7 @@ def _section(face, frame: PlaneFrame, height: float, security: float, index: int
             f"4: face {face.id} is narrower than twice the security distance ({security} m)"
         )
     # Face coordinates a lie on Π_p when g · a = height - normal · centroid.
-    ((gx, gy, base),) = (frame.normal @ face.affine).reshape(1, 3).tolist()
+    gx, gy, base = (frame.normal @ face.affine).tolist()
     norm = math.hypot(gx, gy)
     if norm < 1e-12:
         raise GraspPlaneError(f"3.3: face {face.id} is parallel to Π_p")
