@@ -53,7 +53,7 @@ class Face:
     @cached_property
     def affine(self) -> np.ndarray:
         """The (3, 3) matrix of columns u, v, centroid: 3-D point = affine @ (a, b, 1)."""
-        return np.column_stack([self.frame[0], self.frame[1], self.centroid])
+        return np.array([self.frame[0], self.frame[1], self.centroid]).T
 
     def to_2d(self, points: np.ndarray) -> np.ndarray:
         """Coordinates of 3-D points (projected on the face plane) in :attr:`frame`."""

@@ -141,8 +141,8 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) ->
     """
     area = sum(convex.area(piece) for piece in inner)
     if area <= tol.area:
-        a_s = projections(faces, frame, tol)
-        return planar.region_inside(a_s[indices[0]], a_s[indices[1]], tol.area)
+        segment, region = (project_face(faces[i], frame, tol.area) for i in indices)
+        return planar.region_inside(segment, region, tol.area)
     overlap = sum(
         convex.area(convex.intersect(piece, other))
         for piece in inner
