@@ -75,7 +75,7 @@ def _meeting_point(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict
     span = convex.chord(plane.p_region, c_i, (0.0, 1.0))
     if span is None:
         raise GraspPlaneError("4.1: Lc^p_1 misses P^p")
-    chord = np.array([c_i + t * np.array([0.0, 1.0]) for t in span])
+    chord = np.array([[c_i[0], c_i[1] + t] for t in span])
     a3 = plane.segments[2]
     return chord[int(np.argmin(np.abs(chord[:, 1] - a3[:, 1].mean())))], details
 

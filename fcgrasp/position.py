@@ -175,8 +175,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     maps_l = [FaceMap.of(face, frame_l) for face in faces]
 
     # Step 1.1: T^s_123, the common band along n_b^s.
-    heights = [face.vertices @ frame_s.y for face in faces]
-    t_s = planar.common_interval([(h.min(), h.max()) for h in heights], tol.length)
+    t_s = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.length)
     if t_s is None:
         return verdict("3.2 non-parallel step 1.1: T^s_123 empty")
     # Step 1.2: A_is, the faces' parts whose projection lies in T^s.
@@ -364,11 +363,10 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     direction_2d = c3 - c_small if uses_lc else _bridge_edge_direction(hull, small, big, c3, tol)
     frame_s = frame_from_x(first.lift(direction_2d), n3)
     verdict = _Verdict(faces, tol, frame_s)
-    heights = [face.vertices @ frame_s.y for face in faces]
-    f_band = planar.common_interval([(h.min(), h.max()) for h in heights], tol.length)
+    pieces_s = _plane_pieces(faces, frame_s)
+    f_band = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.length)
     if f_band is None:
         return verdict("3.2 double: F^s_ig empty")
-    pieces_s = _plane_pieces(faces, frame_s)
     return verdict(
         "accepted",
         f_region=_hull_in_band(pieces_s, f_band),

@@ -71,6 +71,14 @@ def test_line_pieces_of_a_polygon_with_a_hole():
     assert planar.line_pieces(rings, (0.0, 5.0), (1.0, 0.0)) == []
 
 
+def along_an_edge(rings, direction) -> bool:
+    """Is the direction within rounding (1e-9 rad) of an edge of the closed rings?"""
+    edges = np.concatenate([np.diff(np.array(ring), axis=0) for ring in rings])
+    edges = edges[np.linalg.norm(edges, axis=1) > 0]
+    sines = np.abs(edges @ [-direction[1], direction[0]]) / np.linalg.norm(edges, axis=1)
+    return bool(sines.min() <= 1e-9)
+
+
 def random_convex(data, draw_label: str):
     values = data.draw(
         st.lists(st.tuples(st.floats(-1, 1), st.floats(-1, 1)), min_size=3, max_size=9),
@@ -111,9 +119,7 @@ def test_chord_contains_and_exit_match_shapely(data, point, angle):
     polygon = random_convex(data, "polygon")
     direction = (math.cos(angle), math.sin(angle))
     # A line within rounding of an edge's direction is cut differently by shapely's rounded ends.
-    edges = np.diff(np.array([*polygon, polygon[0]]), axis=0)
-    sines = np.abs(edges @ [-direction[1], direction[0]]) / np.linalg.norm(edges, axis=1)
-    assume(sines.min() > 1e-9)
+    assume(not along_an_edge([[*polygon, polygon[0]]], direction))
     region = Polygon(polygon)
     line = LineString(
         [np.subtract(point, np.multiply(direction, 9)), np.add(point, np.multiply(direction, 9))]
@@ -162,10 +168,7 @@ def test_line_pieces_match_shapely_on_non_convex_polygons(data, point, angle):
     rings = [list(r.coords) for p in polygons for r in (p.exterior, *p.interiors)]
     direction = (math.cos(angle), math.sin(angle))
     # Along an edge, shapely counts the edge and the even-odd rule counts it on one side only.
-    edges = np.concatenate([np.diff(np.array(ring), axis=0) for ring in rings])
-    edges = edges[np.linalg.norm(edges, axis=1) > 0]
-    sines = np.abs(edges @ [-direction[1], direction[0]]) / np.linalg.norm(edges, axis=1)
-    assume(sines.min() > 1e-9)
+    assume(not along_an_edge(rings, direction))
     total = sum(hi - lo for lo, hi in planar.line_pieces(rings, point, direction))
     far = np.multiply(direction, 9)
     line = LineString([np.subtract(point, far), np.add(point, far)])
