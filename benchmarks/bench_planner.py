@@ -9,21 +9,25 @@ same μ, cone edges m and torque scale ρ), one triple at a time, seeded.
 For every shipped object (``scenarios/objects/*.stl|obj|ply|off``, μ = 0.5;
 the paper's example ``paper_example.obj`` at μ = 0.36), the table gives:
 
-- ``heuristic (ms)``: :func:`fcgrasp.planner.plan` with ``top_k=1`` on a freshly
+- ``heur (ms)``: :func:`fcgrasp.planner.plan` with ``top_k=1`` on a freshly
   loaded polyhedron (face caches cleared), median of ``--repeats`` runs
   and of one more run after each sampler seed (interleaved, so that the
   machine's changing load affects both sides of the ratio alike);
 - ``ε heur``: the ε of its verified grasp;
-- ``sampler (ms)``: the sampler's time to its first force-closure triple,
-  median over ``--seeds`` seeds (a seed that finds none within
-  ``--max-samples`` counts as that cap's time: the median is then a lower
-  bound, marked ``>``), with the median number of samples drawn;
+- ``samp mean (ms)``: the sampler's expected time to its first force-closure
+  triple, the mean over ``--seeds`` seeds with its standard error, then the
+  median and the mean number of samples drawn. The sampler is a Las Vegas
+  algorithm (its time is geometric in the number of draws), so its cost to
+  a user is the mean; the median of a geometric count is only about ln 2 of
+  its mean. A seed that finds none within ``--max-samples`` counts as that
+  cap's time, and the figure is then a lower bound, marked ``>``;
 - ``ε samp @10x``: the best ε the sampler finds within 10 times the
   heuristic's time (median over seeds, 0 when none found), and how many
   seeds found any;
-- ``ratio``: sampler time / heuristic time (target: at least 10);
+- ``ratio``: the sampler's mean time / the heuristic's time (target: at least 10),
+  and the same with the sampler's median;
 - ``closure (ms)``: one closure test on the heuristic's grasp (median of 30),
-  and ``bound``: sampler time / closure time. The heuristic verifies its grasp
+  and ``bound``: the sampler's mean time / closure time. The heuristic verifies its grasp
   with that same test, so its time is at least one test and the ratio can
   never exceed this bound, however fast the rest of the heuristic is.
 
@@ -166,20 +170,23 @@ def main() -> None:
     """Print the comparison table and the paper-example timings."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7, help="heuristic runs (median)")
-    parser.add_argument("--seeds", type=int, default=15, help="sampler seeds (median)")
+    parser.add_argument("--seeds", type=int, default=60, help="sampler seeds")
     parser.add_argument("--max-samples", type=int, default=20_000, help="sampler cap per seed")
     parser.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="timer")
     args = parser.parse_args()
     global CLOCK
     CLOCK = time.perf_counter if args.clock == "wall" else time.process_time
-    print(f"clock: {args.clock} time; medians; sampler budget for ε: 10 x the heuristic's time\n")
+    print(
+        f"clock: {args.clock} time; heuristic: median; sampler: mean (± standard error) and"
+        f" median over {args.seeds} seeds; sampler budget for ε: 10 x the heuristic's time\n"
+    )
 
     shipped = [p for p in sorted(OBJECTS.iterdir()) if p.suffix in FORMATS and p != PAPER_EXAMPLE]
     cases = [(p.stem, p, 0.5) for p in shipped] + [(PAPER_EXAMPLE.stem, PAPER_EXAMPLE, 0.36)]
     header = (
-        f"{'object':<18} {'mu':>4} {'heuristic (ms)':>14} {'ε heur':>7} {'sampler (ms)':>13} "
-        f"{'samples':>8} {'ε samp @10x':>12} {'found':>6} {'ratio':>7} {'closure (ms)':>12} "
-        f"{'bound':>6}"
+        f"{'object':<17} {'mu':>4} {'heur (ms)':>9} {'ε heur':>7} {'samp mean (ms)':>15} "
+        f"{'median':>7} {'samples':>8} {'ε samp @10x':>12} {'found':>6} {'ratio':>6} "
+        f"{'(median)':>8} {'closure (ms)':>12} {'bound':>6}"
     )
     print(header)
     print("-" * len(header))
@@ -196,19 +203,24 @@ def main() -> None:
             runs.append(run_sampler(polyhedron, mu, seed, 10 * first, args.max_samples))
             heuristic_times.append(heuristic_runs(path, mu, 1)[0])
         t_heur = statistics.median(heuristic_times)
-        t_samp = statistics.median(r.first_seconds for r in runs)
-        capped = sum(not r.found for r in runs) > len(runs) // 2
-        samples = statistics.median(r.first_samples for r in runs)
+        first_times = [r.first_seconds for r in runs]
+        t_mean, t_median = statistics.fmean(first_times), statistics.median(first_times)
+        t_error = statistics.stdev(first_times) / len(runs) ** 0.5
+        samples = statistics.fmean(r.first_samples for r in runs)
         eps_samp = statistics.median(r.best_epsilon for r in runs)
         found = sum(r.best_epsilon > 0 for r in runs)
-        mark = ">" if capped else ""
-        if t_samp / t_heur >= RATIO_TARGET:
+        # A seed that found nothing counts as the cap's time: the figure is then a lower bound.
+        mean_mark = ">" if any(not r.found for r in runs) else ""
+        median_mark = ">" if sum(not r.found for r in runs) > len(runs) // 2 else ""
+        if t_mean / t_heur >= RATIO_TARGET:
             reached.append(name)
+        mean_text = f"{mean_mark}{1e3 * t_mean:.1f} ± {1e3 * t_error:.1f}"
         print(
-            f"{name:<18} {mu:>4} {1e3 * t_heur:>14.1f} {eps_heur:>7.4f} "
-            f"{mark + f'{1e3 * t_samp:.1f}':>13} {samples:>8.0f} {eps_samp:>12.4f} "
-            f"{f'{found}/{len(runs)}':>6} {mark + f'{t_samp / t_heur:.1f}':>7} "
-            f"{1e3 * t_closure:>12.2f} {t_samp / t_closure:>6.1f}"
+            f"{name:<17} {mu:>4} {1e3 * t_heur:>9.1f} {eps_heur:>7.4f} {mean_text:>15} "
+            f"{median_mark + f'{1e3 * t_median:.1f}':>7} {samples:>8.1f} {eps_samp:>12.4f} "
+            f"{f'{found}/{len(runs)}':>6} {mean_mark + f'{t_mean / t_heur:.1f}':>6} "
+            f"{median_mark + f'{t_median / t_heur:.1f}':>8} {1e3 * t_closure:>12.2f} "
+            f"{t_mean / t_closure:>6.1f}"
         )
     print(
         f"\nratio >= {RATIO_TARGET:.0f}: {len(reached)} of {len(cases)} objects"
