@@ -33,8 +33,11 @@ the paper's example ``paper_example.obj`` at μ = 0.36), the table gives:
 
 ``--clock cpu`` times with the process's CPU time instead of wall time (less
 sensitive to other jobs on a shared machine). Then, on the paper's example,
-the time of the selection alone (:func:`fcgrasp.selection.select_face_sets`)
-and of the whole plan (targets: both under 20 ms).
+the time of each stage of a plan: the selection
+(:func:`fcgrasp.selection.select_face_sets`), the ranking
+(:func:`fcgrasp.planner.rank`), the best set's contacts and its closure test,
+and the whole plan timed on its own (targets: selection and whole plan under
+20 ms).
 """
 
 from __future__ import annotations
@@ -48,11 +51,13 @@ from pathlib import Path
 import numpy as np
 
 from fcgrasp.closure import DEFAULT_CONE_EDGES, check_force_closure
+from fcgrasp.contacts import construct_contacts
 from fcgrasp.frames import face_polygon, face_rings
 from fcgrasp.loading import load_polyhedron
-from fcgrasp.planner import plan
+from fcgrasp.planner import DEFAULT_SECURITY_DISTANCE, plan, rank
 from fcgrasp.polyhedron import Polyhedron
-from fcgrasp.selection import select_face_sets
+from fcgrasp.position import Tolerances
+from fcgrasp.selection import object_size, select_face_sets
 
 OBJECTS = Path(__file__).resolve().parents[1] / "scenarios" / "objects"
 PAPER_EXAMPLE = OBJECTS / "paper_example.obj"
@@ -153,17 +158,49 @@ def closure_seconds(polyhedron: Polyhedron, grasp, mu: float, repeats: int = 30)
     return statistics.median(times)
 
 
-def median_time(work, path: Path, repeats: int) -> float:
-    """Median seconds of ``work(polyhedron)`` on a freshly loaded polyhedron."""
-    times = []
-    for _ in range(repeats):
-        polyhedron = load_polyhedron(path)
-        face_polygon.cache_clear()
-        face_rings.cache_clear()
-        start = CLOCK()
-        work(polyhedron)
-        times.append(CLOCK() - start)
-    return statistics.median(times)
+def stage_seconds(path: Path, mu: float) -> dict[str, float]:
+    """Seconds of each stage of one plan(top_k=1) on a freshly loaded polyhedron."""
+    polyhedron = load_polyhedron(path)
+    face_polygon.cache_clear()
+    face_rings.cache_clear()
+    tol = Tolerances.for_size(object_size(polyhedron))
+    start = CLOCK()
+    face_sets = select_face_sets(polyhedron, mu)
+    selected = CLOCK()
+    ranking = rank(face_sets, polyhedron, mu, DEFAULT_SECURITY_DISTANCE, tol)
+    ranked = CLOCK()
+    best = next(r for r in ranking if r.quality is not None)
+    construction = construct_contacts(best.plane, best.face_set.kind, tol)
+    built = CLOCK()
+    normals = np.array([face.normal for face in best.face_set.faces])
+    check_force_closure(
+        construction.points, normals, mu, polyhedron.center_of_mass, polyhedron.torque_scale
+    )
+    checked = CLOCK()
+    fresh = load_polyhedron(path)
+    face_polygon.cache_clear()
+    face_rings.cache_clear()
+    whole_start = CLOCK()
+    plan(fresh, mu, top_k=1)
+    return {
+        "selection (§3.1-§3.2, select_face_sets)": selected - start,
+        "ranking (§3.3 grasp planes, Q; rank)": ranked - selected,
+        "contacts of the best set (§4)": built - ranked,
+        "closure test of its grasp": checked - built,
+        "whole plan (plan, top_k=1)": CLOCK() - whole_start,
+    }
+
+
+def print_stages(path: Path, mu: float, repeats: int) -> None:
+    """The median time of each stage of a plan, and the targets for selection and plan."""
+    runs = [stage_seconds(path, mu) for _ in range(repeats)]
+    print(f"\n{path.stem}, mu = {mu} (median of {repeats}, fresh polyhedron each run):")
+    targets = ("selection (§3.1-§3.2, select_face_sets)", "whole plan (plan, top_k=1)")
+    for label in runs[0]:
+        seconds = statistics.median(run[label] for run in runs)
+        verdict = "met" if 1e3 * seconds < PAPER_TARGET_MS else "MISSED"
+        target = f"  (target < {PAPER_TARGET_MS:.0f} ms: {verdict})" if label in targets else ""
+        print(f"  {label:<42} {1e3 * seconds:7.2f} ms{target}")
 
 
 def main() -> None:
@@ -227,14 +264,7 @@ def main() -> None:
         f" ({', '.join(reached) or 'none'})"
     )
 
-    t_select = median_time(lambda p: select_face_sets(p, 0.36), PAPER_EXAMPLE, args.repeats)
-    t_plan = median_time(lambda p: plan(p, 0.36, top_k=1), PAPER_EXAMPLE, args.repeats)
-    runs = f"median of {args.repeats}, fresh polyhedron each run"
-    print(f"\n{PAPER_EXAMPLE.stem}, mu = 0.36 ({runs}):")
-    for label, seconds in (("selection (select_face_sets)", t_select), ("whole plan", t_plan)):
-        verdict = "met" if 1e3 * seconds < PAPER_TARGET_MS else "MISSED"
-        target = f"target < {PAPER_TARGET_MS:.0f} ms: {verdict}"
-        print(f"  {label:<30} {1e3 * seconds:7.1f} ms  ({target})")
+    print_stages(PAPER_EXAMPLE, 0.36, args.repeats)
 
 
 if __name__ == "__main__":
