@@ -7,6 +7,12 @@ from a ``JOINT_FIXED`` constraint to the world, moved with ``changeConstraint``
 (a mocap-style arm with a force limit). Every link gets friction 1: Bullet
 multiplies the two bodies' coefficients, so the contact's friction is the
 object's μ.
+
+The URDF's cylinders are loaded as Bullet cylinders
+(``URDF_USE_IMPLICIT_CYLINDER``): by default PyBullet turns them into convex
+meshes, which its 1 mm collision margin inflates, so every phalanx collided
+1 mm outside the cylinder the reach stage checked (the box, sphere and
+implicit cylinder keep their margin inside their dimensions).
 """
 
 from __future__ import annotations
@@ -85,7 +91,7 @@ def load_hand_body(client: int, hand: Hand, wrist: np.ndarray, joints: np.ndarra
 
     body = p.loadURDF(
         str(hand.urdf_path),
-        flags=p.URDF_USE_INERTIA_FROM_FILE,
+        flags=p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_IMPLICIT_CYLINDER,
         physicsClientId=client,
     )
     info = p.getDynamicsInfo(body, -1, physicsClientId=client)

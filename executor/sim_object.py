@@ -17,6 +17,14 @@ beside the cache, not to our stdout/stderr. V-HACD was the only way first, but
 its hulls stand up to 1.7 mm outside the shipped concave meshes and it made the
 paper example's heptagonal prism one hull (the notch filled in), so fingertips
 met the object short of their contacts.
+
+Collision margin: Bullet inflates a convex mesh shape by its margin (PyBullet's
+default 1 mm): the object collided 1 mm outside its faces, rested 1 mm above
+the table, and ate 1 mm of every clearance the reach stage had checked against
+the true mesh. The body's margin is set to 0 (:data:`COLLISION_MARGIN`), so
+Bullet's surface is the mesh's; the hand's shapes keep theirs inside their
+dimensions (fingertip spheres, implicit cylinders, the palm box), so every
+contact pair still has a margin for Bullet's GJK.
 """
 
 from __future__ import annotations
@@ -36,6 +44,8 @@ WOOD_DENSITY = 700.0
 """kg/m³, the default density of a scenario's object."""
 MAX_PIECES = 32
 """Most convex pieces of an exact decomposition; beyond, V-HACD approximates."""
+COLLISION_MARGIN = 0.0
+"""m, the object's Bullet collision margin (every piece): its faces are where the mesh says."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -238,6 +248,7 @@ def create_object_body(
         -1,
         lateralFriction=mu,
         localInertiaDiagonal=properties.principal_moments.tolist(),
+        collisionMargin=COLLISION_MARGIN,
         physicsClientId=client,
     )
     return body, kind

@@ -45,6 +45,8 @@ def test_box_is_held_and_every_file_is_written(box_run):
     result = json.loads((out / "result.json").read_text())
     assert result["schema"] == 1 and result["held"] is True and result["reason"] is None
     assert set(result["phases"]) == {"settle", "close", "squeeze", "lift", "hold"}
+    # it rests on its own bottom face, not on a collision margin (it rose 1 mm)
+    assert result["phases"]["settle"]["object_displacement"] < 1e-4
     # the object rose with the hand and stayed in it
     assert result["phases"]["lift"]["object_displacement"] == pytest.approx(0.05, abs=0.005)
     assert result["phases"]["hold"]["relative_to_hand"] < 0.002
@@ -104,6 +106,17 @@ def test_tetrahedron_is_held_by_its_fingertips_alone(tmp_path):
     assert approach["ok"] and min(approach["retraction_mm"]) > 5.0
     assert approach["stopped"][2] != "retracted"  # the thumb cannot open the full 20 mm
     assert result["phases"]["close"]["relative_to_hand"] < 1e-4  # nothing touched it closing
+
+
+def test_l_extrusion_is_touched_by_the_fingertips_alone(tmp_path):
+    """Finger 1's distal phalanx is 1.4 mm from the L at the grasp: PyBullet once saw 2 mm
+    less (collision margins) and the phalanx pressed on the object from the squeeze on."""
+    path = _short(tmp_path, "l_extrusion.obj")
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    result = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert result["grasp"]["index"] == 0 and not result["grasp"]["fingers_swapped"]
+    assert set(result["touched"]) == {"f1_tip", "f2_tip", "th_tip"}
+    assert {link["first_phase"] for link in result["touched"].values()} == {"squeeze"}
 
 
 def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():

@@ -173,7 +173,7 @@ def test_concave_objects_are_cut_into_exact_convex_pieces(mesh, pieces):
 
 
 def test_pybullet_sees_the_l_extrusions_notch(tmp_path):
-    """Distances from PyBullet equal the true ones less its 1 mm collision margin (V-HACD: not)."""
+    """Distances from PyBullet equal the true ones: exact pieces (V-HACD: not), margin 0."""
     from executor.sim_object import create_object_body, redirected_output
 
     with redirected_output(Path("/dev/null")):
@@ -200,7 +200,52 @@ def test_pybullet_sees_the_l_extrusions_notch(tmp_path):
                 closest = p.getClosestPoints(body, probe, 0.1, physicsClientId=client)
                 errors.append(min(c[8] for c in closest) - distance)
         assert len(errors) > 20
-        assert np.allclose(errors, -0.0011, atol=1e-4)  # margin 1 mm + the probe's 0.1 mm
+        assert np.allclose(errors, -1e-4, atol=1e-5)  # the probe's radius (was 1.1 mm: margin)
+    finally:
+        p.disconnect(client)
+
+
+def test_pybullet_sees_the_hand_as_the_reach_stage_does(tmp_path):
+    """At an IK configuration on the L extrusion, PyBullet's distance from every hand link to
+    the object is coal's, which the reach stage checked (it was up to 2 mm less: the margins
+    of the object's pieces and of the cylinders PyBullet had meshed). Implicit cylinders round
+    their rims, so PyBullet may see a little more clearance, never less."""
+    from test_reach_plans import GRASPS, OBJECTS, plan_document
+
+    from executor.hand import default_hand
+    from executor.hand_collision import body_name, object_distances
+    from executor.kinematics import update
+    from executor.reach import parse_plan, reach_plan, scene_for
+    from executor.sim_hand import load_hand_body
+    from executor.sim_object import create_object_body, redirected_output
+
+    with redirected_output(Path("/dev/null")):
+        import pybullet as p
+    hand = default_hand()
+    plan = parse_plan(plan_document(OBJECTS / "l_extrusion.obj", GRASPS["l_extrusion.obj"]))
+    chosen, _ = reach_plan(hand, plan)
+    pose, scene = scene_for(plan, None)
+    expected = {
+        body_name(hand, d.geometry): d.distance
+        for d in object_distances(hand, update(hand, chosen.q), scene)
+    }
+    mesh = trimesh.load(plan.source)
+    client = p.connect(p.DIRECT)
+    try:
+        body, _ = create_object_body(
+            client, mesh, mass_properties(mesh, 0.1), 0.5, pose.homogeneous, tmp_path
+        )
+        wrist = hand.wrist_pose(chosen.q).homogeneous
+        hand_body = load_hand_body(client, hand, wrist, chosen.q[7:])
+        seen = {}
+        for link, name in hand_body.links.items():
+            closest = p.getClosestPoints(
+                hand_body.body, body, 0.02, linkIndexA=link, physicsClientId=client
+            )
+            if closest:
+                seen[name] = min(c[8] for c in closest) - expected[name]
+        assert {"f1_distal", "f2_distal", "th_distal", "f1_tip", "f2_tip", "th_tip"} <= set(seen)
+        assert all(-5e-5 < error < 5e-4 for error in seen.values()), seen
     finally:
         p.disconnect(client)
 
