@@ -12,7 +12,13 @@ finger joint values, inside the joint limits, such that
    object by more than 0.5 mm nor below the table, no two digits overlapping.
 
 Before any IK, a grasp whose thumb-to-finger (or finger-to-finger) target
-distance exceeds the hand's span is rejected with that reason.
+distance exceeds the hand's span is rejected with that reason, and so is one
+whose finger order puts the palm under the table: fingers 1 and 2 decide which
+side of the contacts the palm is on (docs/hand.md), and when every IK start
+(the Fig. 1a hand fitted to the targets, and its turns) has the palm wholly
+below z = 0, the IK could only fight the table clearance (it spent 200
+iterations, 0.9 s, on the box's top grasp). Fingers 1 and 2 swapped put the
+palm on the other side.
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ import pinocchio as pin
 
 from executor.hand import Hand
 from executor.hand_collision import Scene
-from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik
+from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
 from executor.kinematics import fingertips
 from fcgrasp.errors import InputError
 
@@ -134,6 +140,13 @@ def hand_span(hand: Hand) -> float:
     return float(spread + 2 * reach)
 
 
+def palm_top(hand: Hand, wrist: pin.SE3) -> float:
+    """The highest world z of the palm box with the palm frame at ``wrist``."""
+    palm = next(o for o in hand.collision_model.geometryObjects if o.name.startswith("palm"))
+    pose = wrist * palm.placement
+    return float(pose.translation[2] + np.abs(pose.rotation[2]) @ palm.geometry.halfSide)
+
+
 def _margins(hand: Hand, q: np.ndarray) -> dict[str, float]:
     values = np.asarray(q[7:])
     margin = np.minimum(values - hand.lower, hand.upper - values)
@@ -186,6 +199,15 @@ def assess(
             False,
             f"wider than the hand's span: fingertip targets {widest * 1e3:.0f} mm apart "
             f"> {span * 1e3:.0f} mm",
+            targets=targets,
+        )
+    top = max(palm_top(hand, wrist) for wrist in start_poses(hand, targets, options.starts))
+    if top < 0.0:
+        return Report(
+            grasp.index,
+            False,
+            "palm under the table: fingers 1 and 2 in this order put the palm on the table's "
+            f"side of the contacts (every IK start has it {-top * 1e3:.0f} mm or more below)",
             targets=targets,
         )
     result = solve_grasp_ik(hand, targets, scene, options)

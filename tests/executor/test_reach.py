@@ -9,6 +9,8 @@ import pytest
 from test_reach_plans import GRASPS, OBJECTS, plan_document, write_plan
 
 from executor.cli import main
+from executor.ik import IKOptions
+from executor.reach import parse_plan
 
 
 def _reach(capsys, path, *extra) -> tuple[int, dict]:
@@ -70,6 +72,32 @@ def test_grasps_are_tried_in_rank_order_and_the_first_reachable_is_reported(tmp_
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
     assert code == 0 and doc["grasp_index"] == 1
     assert [t["reachable"] for t in doc["tried"]] == [False, True]
+
+
+def test_fingers_that_put_the_palm_under_the_table_are_rejected_before_the_ik(tmp_path, capsys):
+    """Fingers 1 and 2 swapped on the box: the palm would come from below the table. Rejected
+    with that reason and no IK iteration (the IK spent 200 on it); the five IK starts do
+    find nothing either."""
+    from executor.hand import default_hand
+    from executor.ik import Targets, solve_grasp_ik
+    from executor.reach import scene_for
+
+    points, normals = GRASPS["box.obj"][0]
+    mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
+    document = plan_document(OBJECTS / "box.obj", [mirrored, GRASPS["box.obj"][0]])
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 0 and doc["grasp_index"] == 1
+    first = doc["tried"][0]
+    assert first["reason"].startswith("palm under the table: fingers 1 and 2 in this order")
+    assert first["report"]["iterations"] == 0
+    plan = parse_plan(document)
+    pose, scene = scene_for(plan, None)
+    grasp = plan.grasps[0]
+    hand = default_hand()
+    targets = Targets.from_contacts(
+        [pose.act(p) for p in grasp.points], grasp.normals @ pose.rotation.T, hand.tip_radius
+    )
+    assert not solve_grasp_ik(hand, targets, scene).best.feasible(IKOptions())
 
 
 def test_without_grasps_list_the_single_grasp_is_used(tmp_path, capsys):
