@@ -25,6 +25,14 @@ FORMATS = ("stl", "obj", "ply", "off")
 MERGE_DIGITS = 9
 """Vertices closer than 10^-9 of the mesh's size are the same vertex."""
 
+SIZE_RANGE = (1e-6, 1e6)
+"""Metres: the largest extent of a mesh (after ``scale``) must lie in this range.
+
+Outside it the geometry loses its floating-point footing: trimesh gives no
+normal to triangles of area below ~5e-14 m^2, and areas, volumes and
+merging tolerances (size^2, size^3, 10^-digits) under- or overflow.
+"""
+
 
 def load_polyhedron(
     path: str | Path,
@@ -39,6 +47,8 @@ def load_polyhedron(
             f"{path}: unknown mesh format {path.suffix or '(none)'!r}; "
             f"expected one of {', '.join('.' + f for f in FORMATS)}"
         )
+    if path.is_dir():
+        raise MeshError(f"{path}: is a directory, not a mesh file")
     if not path.is_file():
         raise MeshError(f"{path}: no such file")
     if path.stat().st_size == 0:
@@ -89,6 +99,11 @@ def polyhedron_from_arrays(
     size = float(np.ptp(vertices, axis=0).max())
     if size == 0:
         raise MeshError(f"{source}: all vertices coincide (the mesh has zero size)")
+    if not SIZE_RANGE[0] <= size <= SIZE_RANGE[1]:
+        raise MeshError(
+            f"{source}: the mesh is {size:.3g} m across; expected {SIZE_RANGE[0]:g} to "
+            f"{SIZE_RANGE[1]:g} m (is the scale right?)"
+        )
 
     mesh = trimesh.Trimesh(vertices, triangles, process=False, validate=False)
     before = len(mesh.vertices)
@@ -127,6 +142,13 @@ def _check_triangles(mesh: trimesh.Trimesh, source: str, size: float) -> None:
         raise MeshError(
             f"{source}: {len(degenerate)} degenerate triangle(s) of zero area "
             f"(first: triangle {degenerate[0]})"
+        )
+    # trimesh gives a zero normal to a triangle whose cross product is below its tol.zero.
+    unnormed = np.flatnonzero(np.linalg.norm(mesh.face_normals, axis=1) < 0.5)
+    if len(unnormed):
+        raise MeshError(
+            f"{source}: {len(unnormed)} triangle(s) too small to have a normal "
+            f"(first: triangle {unnormed[0]}, area {mesh.area_faces[unnormed[0]]:.3g} m^2)"
         )
 
 

@@ -35,11 +35,10 @@ def load_mesh_argument(args: argparse.Namespace) -> Polyhedron:
     from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
     from fcgrasp.loading import load_polyhedron
 
-    tolerance = (
-        DEFAULT_ANGLE_TOLERANCE
-        if args.angle_tolerance is None
-        else np.radians(args.angle_tolerance)
-    )
+    degrees = args.angle_tolerance
+    if degrees is not None and not (np.isfinite(degrees) and 0 <= degrees < 90):
+        raise InputError(f"--angle-tolerance must be in [0, 90) degrees, got {degrees}")
+    tolerance = DEFAULT_ANGLE_TOLERANCE if degrees is None else np.radians(degrees)
     return load_polyhedron(args.mesh, scale=args.scale, angle_tolerance=tolerance)
 
 

@@ -121,7 +121,11 @@ def test_faces_reports_fixed_defects_as_warnings(tmp_path, capsys):
         (["faces", "mesh.xyz"], ["unknown mesh format '.xyz'"]),
         (["faces", CUBE, "--scale", "0"], ["scale must be a positive number"]),
         (["faces", CUBE, "--scale", "abc"], ["argument --scale: invalid float value: 'abc'"]),
-        (["faces", CUBE, "--angle-tolerance", "-1"], ["angle tolerance must be in"]),
+        (
+            ["faces", CUBE, "--angle-tolerance", "-1"],
+            ["--angle-tolerance must be in [0, 90) degrees, got -1.0"],
+        ),
+        (["faces", CUBE, "--scale", "1e300"], ["the mesh is 5e+298 m across"]),
         (["faces", CUBE, "--bogus"], ["unrecognized arguments: --bogus"]),
         (["faces"], ["the following arguments are required: mesh"]),
         (["bogus", CUBE], ["argument command: invalid choice: 'bogus'"]),

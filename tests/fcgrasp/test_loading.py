@@ -101,7 +101,7 @@ def test_missing_file(tmp_path):
 
 def test_directory_is_not_a_file(tmp_path):
     (tmp_path / "folder.obj").mkdir()
-    with pytest.raises(MeshError, match="no such file"):
+    with pytest.raises(MeshError, match=r"folder\.obj: is a directory, not a mesh file"):
         load_polyhedron(tmp_path / "folder.obj")
 
 
@@ -246,6 +246,34 @@ def test_triangle_collapsing_after_vertex_merging_is_degenerate(tmp_path):
 def test_all_vertices_at_one_point():
     with pytest.raises(MeshError, match="zero size"):
         polyhedron_from_arrays(np.zeros((4, 3)), TETRA_TRIANGLES)
+
+
+@pytest.mark.parametrize(
+    "factor, shown", [(1e-300, "1e-300"), (1e-7, "1e-07"), (1e7, "1e+07"), (1e300, "1e+300")]
+)
+def test_size_outside_the_supported_range(factor, shown):
+    # Areas and volumes of a 1e300 m cube overflow; a 1e-300 m one breaks vertex merging.
+    with pytest.raises(MeshError, match=rf"the mesh is {re.escape(shown)} m across; expected"):
+        polyhedron_from_arrays(CUBE_VERTICES * factor, CUBE_TRIANGLES)
+
+
+@pytest.mark.parametrize("factor", [1e-6, 1e6])
+def test_sizes_at_the_ends_of_the_range_load(factor):
+    polyhedron = polyhedron_from_arrays(CUBE_VERTICES * factor, CUBE_TRIANGLES)
+    assert len(polyhedron.faces) == 6
+    assert polyhedron.volume == pytest.approx(factor**3)
+
+
+def test_triangles_too_small_for_a_normal():
+    # A 1 mm prism with 0.1 um triangular ends (4.3e-15 m^2): not degenerate relative to its
+    # size, but below trimesh's zero for a normal, which would leave those faces without one.
+    side = 1e-7
+    ends = [[0, 0], [side, 0], [side / 2, side * np.sqrt(3) / 2]]
+    vertices = np.array([[x, *end] for x in (0.0, 1e-3) for end in ends])
+    triangles = [[0, 2, 1], [3, 4, 5], [0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4], [2, 0, 3],
+                 [2, 3, 5]]  # fmt: skip
+    with pytest.raises(MeshError, match=r"2 triangle\(s\) too small to have a normal"):
+        polyhedron_from_arrays(vertices, triangles)
 
 
 def test_no_triangles():
