@@ -18,6 +18,7 @@ from fcgrasp.closure import DEFAULT_CONE_EDGES, ClosureResult, check_force_closu
 from fcgrasp.contacts import ContactConstruction, construct_contacts
 from fcgrasp.errors import InputError
 from fcgrasp.grasp_plane import GraspPlane, GraspPlaneError, build_grasp_plane
+from fcgrasp.limits import check_cone_edges
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.position import Tolerances
 from fcgrasp.quality import Quality, measure, quality_from_measures
@@ -97,6 +98,7 @@ def plan(
         raise InputError(f"top_k must be a positive integer, got {top_k}")
     if not (np.isfinite(security_distance) and security_distance >= 0):
         raise InputError(f"security distance must be >= 0 metres, got {security_distance}")
+    check_cone_edges(cone_edges)  # checked up front: a plan may end before any closure test
     face_sets = select_face_sets(polyhedron, mu)
     tol = Tolerances.for_size(object_size(polyhedron))
     ranking = rank(face_sets, polyhedron, mu, security_distance, tol)

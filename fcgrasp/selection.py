@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcgrasp import orientation, position
-from fcgrasp.errors import InputError
+from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
 
 HALF_SPACE_TOLERANCE = 1e-7
@@ -52,8 +52,7 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
     The order is that of the thumb's and fingers' face ids (thumb first), so
     it does not depend on how the vectorised pass chunks the triples.
     """
-    if not (np.isfinite(mu) and mu > 0):
-        raise InputError(f"mu must be a positive number, got {mu}")
+    check_mu(mu)
     faces = polyhedron.contactable_faces
     size = object_size(polyhedron)
     tol = position.Tolerances.for_size(size)

@@ -10,8 +10,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executor.cli.common import read_json
+import numpy as np
+
+from executor.cli.common import JsonFields, read_json
 from executor.cli.output import print_json
+from fcgrasp.errors import InputError
 
 
 def add_parser(subparsers) -> None:
@@ -25,28 +28,9 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from fcgrasp.closure import check_force_closure
-    from fcgrasp.errors import InputError
 
-    document = read_json(args.grasp)
-    try:
-        mu = float(document["mu"])
-        com = np.array(document["center_of_mass"], dtype=float)
-        contacts = document["contacts"]
-        points = np.array([c["point"] for c in contacts], dtype=float)
-        normals = np.array([c["normal"] for c in contacts], dtype=float)
-        scale = document.get("torque_scale")
-        scale = None if scale is None else float(scale)
-    except KeyError as error:
-        raise InputError(f"{args.grasp}: missing key {error.args[0]!r}") from None
-    except (TypeError, ValueError) as error:
-        raise InputError(f"{args.grasp}: malformed value ({error})") from None
-    if scale is None:
-        # Malformed shapes get the default 1.0 here; check_force_closure then rejects them.
-        well_formed = points.ndim == 2 and points.shape[1:] == (3,) and com.shape == (3,)
-        scale = float(np.linalg.norm(points - com, axis=1).max()) if well_formed else 1.0
+    mu, com, points, normals, scale = read_grasp(args.grasp)
     result = check_force_closure(points, normals, mu, com, scale, args.cone_edges)
     if args.json:
         print_json(result.as_dict())
@@ -57,3 +41,35 @@ def run(args: argparse.Namespace) -> int:
             f"(m = {result.cone_edges} cone edges, rho = {result.torque_scale:.6g} m)"
         )
     return 0 if result.force_closure else 1
+
+
+def read_grasp(path: Path) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, float]:
+    """μ, centre of mass, contact points, normals and ρ of a grasp file (typed, or InputError)."""
+    document = read_json(path)
+    fields = JsonFields(path)
+    fields.schema(document, required=False)
+    mu = fields.number(fields.field(document, "mu"), "'mu'")
+    com = np.array(fields.vector(fields.field(document, "center_of_mass"), 3, "'center_of_mass'"))
+    contacts = fields.objects(fields.field(document, "contacts"), "'contacts'")
+    points = _rows(fields, contacts, "point")
+    normals = _rows(fields, contacts, "normal")
+    if document.get("torque_scale") is not None:
+        return mu, com, points, normals, fields.number(document["torque_scale"], "'torque_scale'")
+    if not (len(points) and np.isfinite(points).all() and np.isfinite(com).all()):
+        return mu, com, points, normals, 1.0  # check_force_closure says what is wrong
+    rho = float(np.linalg.norm(points - com, axis=1).max())
+    if not (np.isfinite(rho) and rho > 0):
+        raise InputError(
+            f"{path}: no torque_scale given and rho, the largest distance from the centre of "
+            f"mass to a contact, is {rho:g}"
+        )
+    return mu, com, points, normals, rho
+
+
+def _rows(fields: JsonFields, contacts: list[dict], key: str) -> np.ndarray:
+    """The (k, 3) array of every contact's ``key`` (point or normal)."""
+    rows = [
+        fields.vector(fields.field(c, key), 3, f"contacts[{k}].{key}")
+        for k, c in enumerate(contacts)
+    ]
+    return np.array(rows, dtype=float).reshape(-1, 3)

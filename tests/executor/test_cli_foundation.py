@@ -200,13 +200,42 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
         ({**CLOSING, "mu": -0.5}, ["mu must be a non-negative number"]),
         ({**CLOSING, "contacts": []}, ["contact points must be a non-empty list"]),
         ({**CLOSING, "contacts": [1, 2]}, ["malformed value"]),
-        ({**CLOSING, "center_of_mass": [0, 0]}, ["the centre of mass must be [x, y, z]"]),
+        ({**CLOSING, "center_of_mass": [0, 0]}, ["'center_of_mass' must be a list of 3 numbers"]),
         (
             {**CLOSING, "contacts": [{"point": [1, 0], "normal": [-1, 0, 0]}]},
-            ["contact points must be a non-empty list of [x, y, z]"],
+            ["malformed value: contacts[0].point must be a list of 3 numbers, got [1, 0]"],
         ),
         ({**CLOSING, "torque_scale": "big"}, ["malformed value"]),
         ({**CLOSING, "torque_scale": -1}, ["the torque scale must be positive"]),
+        # JSON numbers only: a string or a boolean is not converted.
+        ({**CLOSING, "mu": "0.5"}, ["malformed value: 'mu' must be a number, got \"0.5\""]),
+        ({**CLOSING, "mu": True}, ["malformed value: 'mu' must be a number, got true"]),
+        (
+            {**CLOSING, "contacts": [{"point": ["0", 0, 0], "normal": [1, 0, 0]}]},
+            ["contacts[0].point must be a number"],
+        ),
+        ({**CLOSING, "contacts": {"point": [0, 0, 0]}}, ["'contacts' must be a list of objects"]),
+        ({**CLOSING, "schema": 2}, ["grasp.json: unsupported schema 2, expected 1"]),
+        # Beyond 1000 the cones are half-spaces; at 1e100 Qhull answered "not force-closure".
+        ({**CLOSING, "mu": 1e100}, ["mu must be a non-negative number up to 1000, got 1e+100"]),
+        # The normal's length overflows: it normalised to NaN.
+        (
+            {
+                **CLOSING,
+                "torque_scale": 0.05,
+                "contacts": [{"point": [0, 0, 0], "normal": [1e300, 1e300, 0]}],
+            },
+            ["a contact normal is too long to normalise"],
+        ),
+        # rho is derived from the contacts: all at the centre of mass, or overflowing.
+        (
+            {**CLOSING, "contacts": [{"point": [0, 0, 0], "normal": [1, 0, 0]}] * 3},
+            ["no torque_scale given and rho", "is 0"],
+        ),
+        (
+            {**CLOSING, "center_of_mass": [1e300, -1e300, 0]},
+            ["no torque_scale given and rho", "is inf"],
+        ),
     ],
 )
 def test_check_bad_input_exits_2_with_one_line(tmp_path, capsys, document, fragments):
@@ -219,6 +248,8 @@ def test_check_bad_input_exits_2_with_one_line(tmp_path, capsys, document, fragm
     [
         (["check", "absent.json"], ["absent.json: no such file"]),
         (["check", "{grasp}", "--cone-edges", "2"], ["cone edges must be an integer >= 3"]),
+        # Qhull lost the hull of 3 x 256 edges: "not force-closure" for a closing grasp.
+        (["check", "{grasp}", "--cone-edges", "256"], ["and <= 64, got 256"]),
         (["check", "{grasp}", "--cone-edges", "x"], ["argument --cone-edges: invalid int value"]),
         (["check", "{grasp}", "--fast"], ["unrecognized arguments: --fast"]),
     ],

@@ -11,6 +11,7 @@ from shapely.geometry import Point, Polygon
 
 from fcgrasp import shapes
 from fcgrasp.closure import check_force_closure
+from fcgrasp.errors import InputError
 from fcgrasp.frames import face_polygon
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.planner import plan
@@ -65,6 +66,22 @@ def test_force_lines_meet_in_the_meeting_point(shipped_plan):
             cross = offset[0] * direction[1] - offset[1] * direction[0]
             assert abs(cross) < 1e-9 * np.linalg.norm(direction)
             assert offset @ direction >= -1e-12  # P_I is on the inner side of P_i
+
+
+@pytest.mark.parametrize(
+    "mu, cone_edges, message",
+    [
+        # mu = 1e100 planned "no set of faces allows a force-closure grasp" on a cube.
+        (1e100, 8, r"mu must be a positive number up to 1000, got 1e\+100"),
+        # The tetrahedron has no set at mu = 0.1, so the closure test never saw cone_edges.
+        (0.1, 2, r"cone edges must be an integer >= 3 and <= 64, got 2"),
+        (0.5, 256, r"cone edges must be an integer >= 3 and <= 64, got 256"),
+    ],
+)
+def test_bad_parameters_raise_input_error(mu, cone_edges, message):
+    polyhedron = load_polyhedron(OBJECTS / "tetrahedron.stl")
+    with pytest.raises(InputError, match=message):
+        plan(polyhedron, mu, cone_edges=cone_edges)
 
 
 def test_double_set_fingers_straddle_the_thumb_line():
