@@ -22,6 +22,7 @@ from executor.grasp_map import (
     pyramid_rows,
 )
 from fcgrasp.errors import InputError
+from fcgrasp.limits import check_cone_edges, check_mu
 
 DEFAULT_CONE_SIDES = 8
 DEFAULT_MARGIN = 0.2
@@ -30,6 +31,11 @@ DEFAULT_F_MIN = 0.5
 """N: every finger keeps pressing at least this much, so no contact opens."""
 DEFAULT_F_MAX = 20.0
 """N: a fingertip's largest normal force (the CLI's --f-max)."""
+MAX_LOAD = 1e6
+"""N (and N·m): the largest load component. Solutions are checked to an absolute 1e-6 N
+(executor.forces.FEASIBILITY_TOLERANCE), which double precision cannot resolve much beyond
+this; at 1e10 N OSQP failed, at 1e20 N the LPs called the load unbalanceable, at 1e300 N
+OSQP raised."""
 MARGIN_FLOOR = 1e-6
 """With margin 0 the pyramid still shrinks by this fraction, so solver tolerances
 cannot push a force out of the true cone."""
@@ -153,20 +159,28 @@ def _validate(problem: ForceProblem, k: int, values: dict) -> None:
         raise InputError("a force problem needs at least one contact")
     if values["normals"].shape != (k, 3):
         raise InputError("each contact needs one normal [nx, ny, nz]")
-    if (np.linalg.norm(values["normals"], axis=1) < 1e-12).any():
+    lengths = np.linalg.norm(values["normals"], axis=1)
+    if (lengths < 1e-12).any():
         raise InputError("a contact normal has zero length")
+    if not np.isfinite(lengths).all():  # e.g. [1e300, 1e300, 0]: its length overflows
+        raise InputError("a contact normal is too long to normalise (its length overflows)")
     for name, shape in (("center_of_mass", (3,)), ("gravity", (3,)), ("external_wrench", (6,))):
         if values[name].shape != shape:
             raise InputError(f"{name.replace('_', ' ')} must have {shape[0]} values")
     if len(problem.fingers) != k:
         raise InputError(f"{k} contacts but {len(problem.fingers)} finger numbers")
-    if not (np.isfinite(problem.mu) and problem.mu > 0):
-        raise InputError(f"mu must be a positive number, got {problem.mu}")
+    check_mu(problem.mu)
     if not (np.isfinite(problem.mass) and problem.mass >= 0):
         raise InputError(f"the mass must be a non-negative number of kg, got {problem.mass}")
-    if not (isinstance(problem.cone_sides, int | np.integer) and problem.cone_sides >= 3):
-        sides = problem.cone_sides
-        raise InputError(f"the friction pyramid needs an integer >= 3 sides, got {sides}")
+    check_cone_edges(problem.cone_sides, "the friction pyramid's sides")
+    load = float(
+        np.abs(load_wrench(problem.mass, values["gravity"], values["external_wrench"])).max()
+    )
+    if not load <= MAX_LOAD:
+        raise InputError(
+            f"the load (weight and external wrench) reaches {load:.3g} N or N*m; "
+            f"the force QP takes at most {MAX_LOAD:g}"
+        )
     if not (np.isfinite(problem.margin) and 0.0 <= problem.margin < 1.0):
         raise InputError(f"the friction margin must be in [0, 1), got {problem.margin}")
     f_min, f_max = values["f_min"], values["f_max"]

@@ -107,7 +107,9 @@ class JsonFields:
 
     def schema(self, document: dict, required: bool = True) -> None:
         """Raise :class:`InputError` unless "schema" is 1 (or absent when not required)."""
-        if "schema" not in document and not required:
+        if "schema" not in document:
+            if required:
+                raise InputError(f"{self.source}: missing key 'schema' (expected 1)")
             return
         schema = document.get("schema")
         if isinstance(schema, bool) or schema != 1:

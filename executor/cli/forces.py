@@ -13,8 +13,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executor.cli.common import read_json
+from executor.cli.common import JsonFields
 from executor.cli.output import format_table, print_json
+from executor.cli.plan_input import grasp_contacts, read_plan
+
+MIN_DIRECTIONS, MAX_DIRECTIONS = 4, 4096
+"""Capacity directions: one LP each (~6 ms), so 4096 take ~25 s."""
 
 
 def add_parser(subparsers) -> None:
@@ -47,41 +51,31 @@ def add_parser(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
-def problem_from_plan(document: dict, source: Path, **overrides):
+def problem_from_plan(document: dict, fields: JsonFields, **overrides):
     """The :class:`ForceProblem` of a plan's grasp, or None when the plan has no grasp."""
     from executor.force_problem import ForceProblem
-    from fcgrasp.errors import InputError
 
-    if document.get("schema", 1) != 1:
-        raise InputError(f"{source}: unsupported plan schema {document.get('schema')!r}")
-    try:
-        mu = float(document["mu"])
-        com = document["object"]["center_of_mass"]
-        grasp = document["grasp"]
-        if grasp is None:
-            return None
-        contacts = sorted(grasp["contacts"], key=lambda contact: int(contact["finger"]))
-        fingers = tuple(int(contact["finger"]) for contact in contacts)
-        points = [contact["point"] for contact in contacts]
-        normals = [contact["normal"] for contact in contacts]
-    except KeyError as error:
-        raise InputError(f"{source}: missing key {error.args[0]!r}") from None
-    except (TypeError, ValueError) as error:
-        raise InputError(f"{source}: malformed value ({error})") from None
-    if sorted(fingers) != [1, 2, 3]:
-        raise InputError(f"{source}: the grasp needs fingers 1, 2 and 3, got {list(fingers)}")
+    mu = fields.number(fields.field(document, "mu"), "'mu'")
+    obj = fields.field(document, "object")
+    com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
+    grasp = fields.field(document, "grasp")
+    if grasp is None:
+        return None
+    contacts = grasp_contacts(fields, grasp, "grasp")
     options = {key: value for key, value in overrides.items() if value is not None}
-    return ForceProblem(points, normals, mu, com, fingers=fingers, **options)
+    return ForceProblem(
+        contacts.points, contacts.normals, mu, com, fingers=contacts.fingers, **options
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     from executor.capacity import grasp_capacity
     from executor.forces import solve_forces
 
-    document = read_json(args.plan)
+    document, fields = read_plan(args.plan)
     problem = problem_from_plan(
         document,
-        args.plan,
+        fields,
         mass=args.mass,
         external_wrench=args.wrench,
         gravity=args.gravity,
@@ -92,23 +86,44 @@ def run(args: argparse.Namespace) -> int:
     )
     if problem is None:
         return _no_grasp(args)
-    if args.directions < 4:
-        from fcgrasp.errors import InputError
-
-        raise InputError(f"--directions must be at least 4, got {args.directions}")
+    _check_outputs(args)
     solution = solve_forces(problem, solver=args.solver)
     capacity = None
     if solution.ok and (args.capacity or args.plot):
         capacity = grasp_capacity(problem, args.directions)
         if args.plot:
-            from executor.capacity_plot import plot_capacity
-
-            plot_capacity(capacity, args.plot)
+            _plot(capacity, args.plot)
     if args.json:
         print_json({**solution.as_dict(), "capacity": capacity and capacity.as_dict()})
     else:
         _print_text(solution, capacity, args.plot)
     return 0 if solution.ok else 1
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """--directions in range and a --plot file that can be written, before any solving."""
+    from fcgrasp.errors import InputError
+
+    if not MIN_DIRECTIONS <= args.directions <= MAX_DIRECTIONS:
+        raise InputError(
+            f"--directions must be from {MIN_DIRECTIONS} to {MAX_DIRECTIONS}, got {args.directions}"
+        )
+    if args.plot is not None:
+        if args.plot.is_dir():
+            raise InputError(f"--plot {args.plot}: is a directory, expected a PNG file name")
+        if not args.plot.parent.is_dir():
+            raise InputError(f"--plot {args.plot}: {args.plot.parent} is not an existing directory")
+
+
+def _plot(capacity, path: Path) -> None:
+    """Write the capacity PNG; an unwritable path is bad input."""
+    from executor.capacity_plot import plot_capacity
+    from fcgrasp.errors import InputError
+
+    try:
+        plot_capacity(capacity, path)
+    except OSError as error:
+        raise InputError(f"--plot {path}: cannot write ({error.strerror or error})") from None
 
 
 def _no_grasp(args: argparse.Namespace) -> int:

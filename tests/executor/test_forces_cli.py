@@ -88,10 +88,23 @@ def test_text_table_lists_the_fingers(tmp_path, capsys):
     [
         ({"mu": "lots"}, [], "malformed"),
         ({"object": {}}, [], "missing key 'center_of_mass'"),
-        ({"schema": 2}, [], "unsupported plan schema"),
+        ({"schema": 2}, [], "plan.json: unsupported schema 2, expected 1"),
+        ({"schema": None}, [], "unsupported schema null"),
         ({}, ["--f-min", "5", "--f-max", "2"], "f_max must be"),
         ({}, ["--solver", "nope"], "not installed"),
         ({}, ["--directions", "2", "--capacity"], "--directions"),
+        # JSON numbers only: "0.5" and true were converted to 0.5 and 1.0.
+        ({"mu": "0.5"}, [], "malformed value: 'mu' must be a number, got \"0.5\""),
+        ({"mu": True}, [], "'mu' must be a number, got true"),
+        ({"object": {"center_of_mass": [0, 0, "0"]}}, [], "object.center_of_mass must be a"),
+        ({"grasp": [1, 2]}, [], "malformed value: grasp must be a JSON object, got [1, 2]"),
+        # Out of the QP's range: OSQP raised (a traceback) on these.
+        ({"mu": 1e100}, [], "mu must be a positive number up to 1000, got 1e+100"),
+        ({}, ["--mass", "1e300"], "the load (weight and external wrench) reaches 9.81e+300 N"),
+        ({}, ["--wrench", "1e300", "0", "0", "0", "0", "0"], "the force QP takes at most 1e+06"),
+        ({}, ["--cone-sides", "1000"], "the friction pyramid's sides must be an integer >= 3 and"),
+        # 100000 directions ran for many minutes.
+        ({}, ["--directions", "5000", "--capacity"], "--directions must be from 4 to 4096"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, plan_changes, argv, message):
@@ -106,3 +119,33 @@ def test_wrong_fingers_and_missing_file_are_exit_2(tmp_path, capsys):
     assert main(["forces", str(write_plan(tmp_path, grasp=grasp)), "--mass", "1"]) == 2
     assert main(["forces", str(tmp_path / "none.json"), "--mass", "1"]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"finger": 1.7}, "grasp.contacts[1].finger must be an integer, got 1.7"),
+        ({"finger": "2"}, 'grasp.contacts[1].finger must be an integer, got "2"'),
+        ({"finger": True}, "grasp.contacts[1].finger must be an integer, got true"),
+        ({"point": ["-0.05", 0, 0]}, 'grasp.contacts[1].point must be a number, got "-0.05"'),
+        ({"point": [[0, 0, 0]]}, "grasp.contacts[1].point must be a list of 3 numbers"),
+        ({"normal": [1e300, 1e300, 0]}, "a contact normal is too long to normalise"),
+    ],
+)
+def test_malformed_contacts_are_one_line_and_exit_2(tmp_path, capsys, change, message):
+    contacts = [CONTACTS[0], {**CONTACTS[1], **change}, CONTACTS[2]]
+    path = write_plan(tmp_path, grasp={"contacts": contacts})
+    code = main(["forces", str(path), "--mass", "0.2"])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_plot_into_a_directory_or_a_missing_one_is_exit_2(tmp_path, capsys):
+    path = write_plan(tmp_path)
+    for plot, message in [
+        (tmp_path, "is a directory, expected a PNG file name"),
+        (tmp_path / "absent" / "c.png", "absent is not an existing directory"),
+    ]:
+        code = main(["forces", str(path), "--mass", "0.2", "--plot", str(plot)])
+        err = capsys.readouterr().err
+        assert code == 2 and message in err and err.count("\n") == 1

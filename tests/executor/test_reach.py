@@ -119,9 +119,24 @@ def test_fingers_too_close_together_collide_and_are_unreachable(tmp_path, capsys
 @pytest.mark.parametrize(
     "mutate, message",
     [
-        (lambda d: d["grasps"][0]["contacts"].pop(), "missing 3"),
+        (lambda d: d["grasps"][0]["contacts"].pop(), "needs fingers 1, 2 and 3, got [1, 2]"),
         (lambda d: d.update(schema=7), "schema"),
+        (lambda d: d.pop("schema"), "missing key 'schema'"),
         (lambda d: d["grasps"][0]["contacts"][0].update(normal=[0, 0, 0]), "normal"),
+        # JSON types are not converted: finger 1.7 was read as finger 1, "0.1" as 0.1.
+        (
+            lambda d: d["grasps"][0]["contacts"][0].update(finger=1.7),
+            "grasps[0].contacts[0].finger must be an integer, got 1.7",
+        ),
+        (
+            lambda d: d["grasps"][0]["contacts"][0].update(point=["0.1", 0, 0]),
+            "grasps[0].contacts[0].point must be a number",
+        ),
+        (lambda d: d["object"].update(scale="2"), "object.scale must be a number"),
+        (lambda d: d["object"].update(scale=-1), "object.scale must be a positive number"),
+        # A null source was looked up as the file "None".
+        (lambda d: d["object"].update(source=None), "object.source must be a mesh file name"),
+        (lambda d: d.update(grasps={"a": 1}), "grasps must be a list of objects"),
     ],
 )
 def test_bad_plans_are_one_line_errors_with_exit_2(tmp_path, capsys, mutate, message):
@@ -139,3 +154,14 @@ def test_bad_object_pose_is_a_usage_error(tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["reach", str(path), "--object-pose", "0", "0", "0"])
     assert exit_info.value.code == 2
+
+
+def test_object_pose_far_from_the_origin_is_exit_2(tmp_path, capsys):
+    # At 1e300 m the IK printed thousands of eigen warnings, then answered "unreachable".
+    path = write_plan(
+        tmp_path, "plan.json", plan_document(OBJECTS / "cube.stl", GRASPS["cube.stl"])
+    )
+    code = main(["reach", str(path), "--object-pose", "1e300", "0", "0", "0", "0", "0"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert "--object-pose: the position is 1e+300 m from the origin; at most 1000 m" in err
