@@ -8,6 +8,9 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
+from executor.output_dir import make_output_dir
+from fcgrasp.errors import InputError
+
 COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
 
 
@@ -33,12 +36,29 @@ def run_one(path: str, out: str) -> dict:
     return row
 
 
-def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=sys.stderr) -> list[dict]:
-    """Run every scenario with ``jobs`` processes; rows in input order, summary.csv in ``out``."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+def _check_distinct_names(paths: list[str]) -> None:
+    """Each scenario writes into out/<file stem>: two with one stem would overwrite each other."""
+    seen: dict[str, str] = {}
+    for path in map(str, paths):
+        stem = Path(path).stem
+        if stem in seen:
+            raise InputError(
+                f"scenarios {seen[stem]} and {path} would share the output directory {stem!r}"
+            )
+        seen[stem] = path
+
+
+def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=None) -> list[dict]:
+    """Run every scenario with ``jobs`` processes; rows in input order, summary.csv in ``out``.
+
+    Progress lines go to ``progress`` (default: sys.stderr at the time of the call).
+    """
+    progress = sys.stderr if progress is None else progress
+    _check_distinct_names(paths)
+    out = make_output_dir(out)
     rows: dict[str, dict] = {}
-    with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+    # Never more processes than scenarios: with fork, the pool starts all of them up front.
+    with ProcessPoolExecutor(max_workers=max(1, min(jobs, len(paths)))) as pool:
         futures = {pool.submit(run_one, str(p), str(out)): str(p) for p in paths}
         for done, future in enumerate(as_completed(futures), start=1):
             path = futures[future]

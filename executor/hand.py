@@ -18,6 +18,7 @@ import json
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
@@ -131,8 +132,12 @@ def _read_poses(path: Path, model: pin.Model) -> dict[str, np.ndarray]:
 def load_hand(urdf_path: str | Path = URDF_PATH, poses_path: str | Path = POSES_PATH) -> Hand:
     """Build the hand from its URDF (free-flyer root) and the poses file beside it."""
     urdf_path = Path(urdf_path)
-    model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
-    collision_model = pin.buildGeomFromUrdf(model, str(urdf_path), pin.COLLISION)
+    _check_urdf_file(urdf_path)
+    try:
+        model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
+        collision_model = pin.buildGeomFromUrdf(model, str(urdf_path), pin.COLLISION)
+    except (ValueError, RuntimeError) as error:  # Pinocchio's errors for a file it cannot parse
+        raise InputError(f"{urdf_path}: not a valid URDF hand model ({error})") from None
     ids = []
     for name in TIP_FRAMES:
         if not model.existFrame(name):
@@ -146,6 +151,16 @@ def load_hand(urdf_path: str | Path = URDF_PATH, poses_path: str | Path = POSES_
         poses=_read_poses(Path(poses_path), model),
         urdf_path=urdf_path,
     )
+
+
+def _check_urdf_file(path: Path) -> None:
+    """Refuse a file that is not XML with a <robot> root before urdfdom prints its own errors."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except (ElementTree.ParseError, OSError, UnicodeDecodeError) as error:
+        raise InputError(f"{path}: not a URDF file ({error})") from None
+    if root.tag != "robot":
+        raise InputError(f"{path}: not a URDF file (root element <{root.tag}>, not <robot>)")
 
 
 @lru_cache(maxsize=1)

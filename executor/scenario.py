@@ -12,8 +12,12 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from executor.force_problem import MAX_LOAD
+from executor.grasp_map import STANDARD_GRAVITY
+from executor.object_pose import check_pose_values
 from executor.simulation import Disturbance, SimSettings
 from fcgrasp.errors import InputError
+from fcgrasp.limits import MAX_MU
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -25,6 +29,13 @@ DEFAULT_TOP_K = 6
 DEFAULT_SECURITY_DISTANCE = 0.005
 DEFAULT_F_MIN = 0.5
 DEFAULT_F_MAX = 20.0
+
+MAX_TIME_STEP = 0.01
+"""s: PyBullet's contacts need steps of 10 ms or less (its default is 1/240 s)."""
+MAX_STEPS = 1_000_000
+"""Simulation steps of one run (the default run takes 7,800, ~3 s)."""
+MAX_LIFT = 1.0
+"""m: the palm rises ``lift_height`` in ``lift_time`` (1 s)."""
 
 _NUMBER = (int, float)
 _SCHEMA: dict[str, dict[str, tuple]] = {
@@ -93,7 +104,62 @@ def _vector(key: str, value, length: int) -> tuple[float, ...]:
         raise InputError(f"scenario key {key!r}: expected a list of {length} numbers")
     for item in value:
         _check_type(key, item, _NUMBER)
+    if not all(math.isfinite(v) for v in value):
+        raise InputError(f"scenario key {key!r}: expected finite numbers, got {value!r}")
     return tuple(float(v) for v in value)
+
+
+def _at_most(key: str, value: float, limit: float, unit: str, why: str) -> float:
+    if value > limit:
+        raise InputError(
+            f"scenario key {key!r}: at most {limit:.6g}{unit} ({why}), got {value:g}{unit}"
+        )
+    return value
+
+
+def _file(key: str, path: Path) -> Path:
+    if path.is_dir():
+        raise InputError(f"scenario key {key!r}: {path} is a directory, not a file")
+    if not path.is_file():
+        raise InputError(f"scenario key {key!r}: no such file {path}")
+    return path
+
+
+def _at_least_one(key: str, value: int) -> int:
+    if value < 1:
+        raise InputError(f"scenario key {key!r}: expected at least 1, got {value}")
+    return int(value)
+
+
+def _check_duration(settings: SimSettings) -> None:
+    """The run's simulated time (fixed phases plus hold) in at most MAX_STEPS steps."""
+    seconds = (
+        settings.settle_time
+        + settings.close_time
+        + settings.squeeze_time
+        + settings.lift_time
+        + settings.hold_time
+    )
+    steps = seconds / settings.time_step
+    if steps > MAX_STEPS:
+        raise InputError(
+            f"scenario keys 'execution.hold_time' and 'time_step': {seconds:g} s simulated "
+            f"in steps of {settings.time_step:g} s is {steps:.3g} steps, more than "
+            f"{MAX_STEPS:g} (shorten hold_time or lengthen time_step)"
+        )
+
+
+def _mu(value: float) -> float:
+    """A positive friction coefficient up to MAX_MU (its cone is a half-space by then)."""
+    why = "its cone is a half-space to 0.06 deg by then"
+    return _at_most("object.mu", _positive("object.mu", value), MAX_MU, "", why)
+
+
+def _mass(value: float) -> float:
+    """A positive mass whose weight the force QP can take (MAX_LOAD)."""
+    limit = MAX_LOAD / abs(STANDARD_GRAVITY[2])
+    why = f"its weight within the force QP's {MAX_LOAD:g} N"
+    return _at_most("object.mass", _positive("object.mass", value), limit, " kg", why)
 
 
 def _disturbances(raw: list) -> tuple[Disturbance, ...]:
@@ -149,9 +215,7 @@ def load_scenario(path: str | Path) -> Scenario:
     obj = document.get("object", {})
     if "mesh" not in obj:
         raise InputError(f"{path}: scenario key 'object.mesh' is missing")
-    mesh = (path.parent / obj["mesh"]).resolve()
-    if not mesh.is_file():
-        raise InputError(f"scenario key 'object.mesh': no such file {mesh}")
+    mesh = _file("object.mesh", (path.parent / obj["mesh"]).resolve())
     pose = obj.get("pose", "auto")
     if isinstance(pose, str):
         if pose != "auto":
@@ -160,13 +224,11 @@ def load_scenario(path: str | Path) -> Scenario:
             )
         pose = None
     else:
-        pose = _vector("object.pose", pose, 6)
+        pose = check_pose_values(_vector("object.pose", pose, 6), "scenario key 'object.pose'")
     planner, hand, execution = (document.get(k, {}) for k in ("planner", "hand", "execution"))
     urdf = None
     if "urdf" in hand:
-        urdf = (path.parent / hand["urdf"]).resolve()
-        if not urdf.is_file():
-            raise InputError(f"scenario key 'hand.urdf': no such file {urdf}")
+        urdf = _file("hand.urdf", (path.parent / hand["urdf"]).resolve())
     defaults = SimSettings()
     top_k = planner.get("top_k", DEFAULT_TOP_K)
     if top_k < 1:
@@ -175,18 +237,30 @@ def load_scenario(path: str | Path) -> Scenario:
     f_max = _positive("hand.f_max", hand.get("f_max", DEFAULT_F_MAX))
     if f_min > f_max:
         raise InputError(f"scenario key 'hand.f_min': {f_min} N exceeds hand.f_max = {f_max} N")
+    time_step = _positive("execution.time_step", execution.get("time_step", defaults.time_step))
+    lift = _positive(
+        "execution.lift_height", execution.get("lift_height", defaults.lift_height), True
+    )
     settings = SimSettings(
-        time_step=_positive("execution.time_step", execution.get("time_step", defaults.time_step)),
-        solver_iterations=int(execution.get("solver_iterations", defaults.solver_iterations)),
-        lift_height=_positive(
-            "execution.lift_height", execution.get("lift_height", defaults.lift_height), True
+        time_step=_at_most(
+            "execution.time_step", time_step, MAX_TIME_STEP, " s", "PyBullet contacts need it"
+        ),
+        solver_iterations=_at_least_one(
+            "execution.solver_iterations",
+            execution.get("solver_iterations", defaults.solver_iterations),
+        ),
+        lift_height=_at_most(
+            "execution.lift_height", lift, MAX_LIFT, " m", "the palm rises it in 1 s"
         ),
         hold_time=_positive(
             "execution.hold_time", execution.get("hold_time", defaults.hold_time), True
         ),
-        log_every=int(execution.get("log_every", defaults.log_every)),
+        log_every=_at_least_one(
+            "execution.log_every", execution.get("log_every", defaults.log_every)
+        ),
         disturbances=_disturbances(execution.get("disturbances", [])),
     )
+    _check_duration(settings)
     for k, d in enumerate(settings.disturbances):
         if d.start + d.duration > settings.hold_time + 1e-9:
             raise InputError(
@@ -200,8 +274,8 @@ def load_scenario(path: str | Path) -> Scenario:
         name=str(document.get("name", path.stem)),
         mesh=mesh,
         scale=_positive("object.scale", obj.get("scale", 1.0)),
-        mass=None if mass is None else _positive("object.mass", mass),
-        mu=_positive("object.mu", obj.get("mu", DEFAULT_MU)),
+        mass=None if mass is None else _mass(mass),
+        mu=_mu(obj.get("mu", DEFAULT_MU)),
         pose=pose,
         top_k=int(top_k),
         security_distance=_positive(

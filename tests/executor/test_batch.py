@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
+from executor import batch
 from executor.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -24,3 +26,39 @@ def test_batch_goes_on_after_a_bad_scenario(tmp_path, capsys):
     assert rows[1]["exit"] == "1" and rows[1]["stage"] == "forces"
     assert (out / "too_heavy" / "result.json").exists()
     assert "too_heavy" in captured.out
+
+
+def test_batch_refuses_scenarios_sharing_an_output_directory(tmp_path, capsys):
+    # a/box.toml and b/box.toml both ran into out/box, each overwriting the other's files.
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "box.toml").write_text("[object]\nmu = 0.5\n")
+    paths = [str(tmp_path / folder / "box.toml") for folder in ("a", "b")]
+    assert main(["batch", *paths, "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "would share the output directory 'box'" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_batch_out_that_is_a_file_exits_2(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[object]\nmu = 0.5\n")
+    assert main(["batch", str(bad), "--out", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "bad.toml: exists and is not a directory" in err
+
+
+def test_batch_starts_no_more_processes_than_scenarios(tmp_path, monkeypatch):
+    # With fork the pool starts max_workers processes at once: --jobs 1000 forked 1000.
+    workers = []
+
+    class Recording(batch.ProcessPoolExecutor):
+        def __init__(self, max_workers=None, **options):
+            workers.append(max_workers)
+            super().__init__(max_workers=max_workers, **options)
+
+    monkeypatch.setattr(batch, "ProcessPoolExecutor", Recording)
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[object]\nmu = 0.5\n")
+    rows = batch.run_batch([str(bad)], tmp_path / "out", jobs=1000, progress=io.StringIO())
+    assert workers == [1] and rows[0]["exit"] == 2

@@ -77,6 +77,21 @@ def test_pose_and_disturbances(tmp_path):
             "disturbances = [{force = [1, 0, 0], start = 0.8, duration = 0.5}]\n",
             "execution.disturbances",
         ),
+        # Accepted before: NaN/inf crashed the run with a traceback, 1e300 m flooded stderr.
+        (f"[object]\n{MESH}\npose = [0, 0, 0, 0, 0, nan]\n", "object.pose"),
+        (f"[object]\n{MESH}\npose = [1e300, 0, 0, 0, 0, 0]\n", "object.pose"),
+        (f"[object]\n{MESH}\n[execution]\ndisturbances = [{{force = [inf, 0, 0]}}]\n", "force"),
+        (f"[object]\n{MESH}\nmu = 1e100\n", "object.mu"),
+        (f"[object]\n{MESH}\nmass = 1e300\n", "object.mass"),
+        ('[object]\nmesh = "."\n', "object.mesh"),
+        # Zero or negative counts ran (ignored by PyBullet, or logged every step).
+        (f"[object]\n{MESH}\n[execution]\nsolver_iterations = 0\n", "execution.solver_iterations"),
+        (f"[object]\n{MESH}\n[execution]\nlog_every = -1\n", "execution.log_every"),
+        # Steps too long for contacts, a lift of 1000 km in 1 s, runs of 1e12 steps.
+        (f"[object]\n{MESH}\n[execution]\ntime_step = 10.0\n", "execution.time_step"),
+        (f"[object]\n{MESH}\n[execution]\nlift_height = 1e6\n", "execution.lift_height"),
+        (f"[object]\n{MESH}\n[execution]\nhold_time = 1e9\n", "execution.hold_time"),
+        (f"[object]\n{MESH}\n[execution]\ntime_step = 1e-12\n", "time_step"),
     ],
 )
 def test_bad_scenarios_name_the_key(tmp_path, text, key):
@@ -94,3 +109,32 @@ def test_bad_scenario_exits_2_with_one_line(tmp_path, capsys):
 def test_missing_scenario_file_exits_2(tmp_path, capsys):
     assert main(["run", str(tmp_path / "nope.toml"), "--out", str(tmp_path)]) == 2
     assert "no such scenario file" in capsys.readouterr().err
+
+
+def _one_line_error(capsys, argv: list[str], fragment: str) -> None:
+    code = main([str(a) for a in argv])
+    captured = capsys.readouterr()
+    assert code == 2 and captured.out == ""
+    assert captured.err.count("\n") == 1 and "Traceback" not in captured.err
+    assert fragment in captured.err
+
+
+def test_run_out_that_is_a_file_or_under_one_exits_2(tmp_path, capsys):
+    # mkdir raised FileExistsError / NotADirectoryError: a traceback.
+    path = _write(tmp_path, f"[object]\n{MESH}\n")
+    taken = tmp_path / "taken.txt"
+    taken.write_text("")
+    _one_line_error(
+        capsys, ["run", path, "--out", taken], "taken.txt: exists and is not a directory"
+    )
+    _one_line_error(
+        capsys, ["run", path, "--out", taken / "sub"], "cannot create it (Not a directory)"
+    )
+
+
+def test_run_with_a_hand_urdf_that_is_not_one_exits_2(tmp_path, capsys):
+    # Pinocchio's ValueError went up as a traceback, after urdfdom's own error lines.
+    not_urdf = tmp_path / "hand.urdf"
+    not_urdf.write_text("v 0 0 0\n")
+    path = _write(tmp_path, f'[object]\n{MESH}\n[hand]\nurdf = "hand.urdf"\n')
+    _one_line_error(capsys, ["run", path, "--out", tmp_path / "out"], "hand.urdf: not a URDF file")
