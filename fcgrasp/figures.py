@@ -22,6 +22,7 @@ pyplot, no global backend switch), so planning without figures never loads it.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -67,6 +68,8 @@ def _prepare(directory: Path) -> Path:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise InputError(f"--figures {directory}: cannot create ({error.strerror})") from None
+    if not os.access(directory, os.W_OK | os.X_OK):
+        raise InputError(f"--figures {directory}: not writable")
     return directory
 
 

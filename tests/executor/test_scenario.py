@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -130,6 +131,18 @@ def test_run_out_that_is_a_file_or_under_one_exits_2(tmp_path, capsys):
     _one_line_error(
         capsys, ["run", path, "--out", taken / "sub"], "cannot create it (Not a directory)"
     )
+
+
+def test_run_out_that_is_not_writable_exits_2(tmp_path, capsys, monkeypatch):
+    # Writing plan.json raised PermissionError. Reported unwritable (a chmod does not bite root).
+    out = tmp_path / "out"
+    out.mkdir()
+    real_access = os.access
+    monkeypatch.setattr(
+        os, "access", lambda path, mode: Path(path) != out and real_access(path, mode)
+    )
+    path = _write(tmp_path, f"[object]\n{MESH}\n")
+    _one_line_error(capsys, ["run", path, "--out", out], f"output directory {out}: not writable")
 
 
 def test_run_with_a_hand_urdf_that_is_not_one_exits_2(tmp_path, capsys):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -70,6 +71,20 @@ def test_figures_path_that_is_a_file_is_bad_input(tmp_path, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "not a directory" in err and "Traceback" not in err
+
+
+def test_figures_directory_that_is_not_writable_is_bad_input(tmp_path, capsys, monkeypatch):
+    # The first PNG raised PermissionError (a traceback) after planning. Tests may run as
+    # root, for whom a chmod does not bite, so the directory is reported unwritable.
+    real_access = os.access
+    monkeypatch.setattr(
+        os, "access", lambda path, mode: Path(path) != tmp_path and real_access(path, mode)
+    )
+    argv = ["plan", str(OBJECTS / "cube.stl"), "--mu", "0.5", "--figures", str(tmp_path)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err == f"fcgrasp: error: --figures {tmp_path}: not writable\n"
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_planning_without_figures_does_not_import_matplotlib():
