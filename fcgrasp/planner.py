@@ -80,6 +80,11 @@ class Plan:
             return f"no set of faces allows a force-closure grasp with mu = {self.mu:.2f}"
         if not self.ranking:
             return f"no set of faces passes the position selection (§3.2) with mu = {self.mu:.2f}"
+        unbuilt = [ranked.reason for ranked in self.ranking if ranked.quality is None]
+        if len(unbuilt) == len(self.ranking):
+            more = f" (and {len(unbuilt) - 1} more sets)" if len(unbuilt) > 1 else ""
+            head = f"no accepted set has a grasp plane (§3.3) with mu = {self.mu:.2f}"
+            return f"{head}: {unbuilt[0]}{more}"
         return (
             f"no accepted set gave a verified force-closure grasp with mu = {self.mu:.2f} "
             f"({len(self.failures)} tried)"

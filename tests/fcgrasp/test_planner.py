@@ -114,6 +114,16 @@ def test_tetrahedron_grasp_uses_the_tip_plane():
     assert np.ptp(heights) < 1e-9  # the tip plane is horizontal
 
 
+def test_no_grasp_plane_is_the_reason_given():
+    # Above mu = tan(acos(1/3)) = 2.83 every pair of a regular tetrahedron's sides is
+    # opposite-parallel (§3.1): its one set is a double set whose Π_p misses a finger face.
+    result = plan(polyhedron_from_arrays(*_arrays(shapes.regular_tetrahedron(0.08))), 4.0)
+    assert not result.grasps and not result.failures
+    assert [r.face_set.kind for r in result.ranking] == ["double-opposite-parallel"]
+    assert result.reason.startswith("no accepted set has a grasp plane (§3.3) with mu = 4.00: 3.3:")
+    assert result.reason.endswith(result.ranking[0].reason)
+
+
 def _arrays(mesh):
     return mesh.vertices, mesh.faces
 
