@@ -6,13 +6,16 @@ module level, so ``fcgrasp plan`` never loads PyBullet or Pinocchio) and
 ``run(args) -> int`` does the work and returns the exit code.
 
 Exit codes (DESIGN.md): 0 success, 1 a valid negative answer with its reason,
-2 bad input or usage with a one-line message and no traceback.
+2 bad input or usage with a one-line message and no traceback. When the reader
+of the output goes away (``fcgrasp plan ... | head -1``) the command stops
+quietly with 141, the status of a Unix tool that SIGPIPE ends.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 import warnings
 
@@ -21,6 +24,7 @@ from fcgrasp.errors import FcgraspError, FcgraspWarning
 COMMANDS = ("faces", "check", "plan", "forces", "reach", "run", "batch")
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_CLOSED_PIPE = 141
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -57,6 +61,10 @@ def main(argv: list[str] | None = None) -> int:
     except FcgraspError as error:
         sys.stderr.write(f"fcgrasp: error: {error}\n")
         return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # Python would flush stdout again at exit and fail once more: point it at /dev/null.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_CLOSED_PIPE
 
 
 if __name__ == "__main__":

@@ -275,3 +275,18 @@ def test_console_script_entry_point():
     )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["support_faces"] == [4]
+
+
+def test_a_closed_output_pipe_stops_quietly():
+    script = shutil.which("fcgrasp", path=str(Path(sys.executable).parent))
+    plan = subprocess.Popen(
+        [script, "plan", str(OBJECTS / "paper_example.obj"), "--mu", "0.36", "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    # The reader goes away before the plan is printed (the command needs a second to
+    # start), as `| head -c 0` would; the output (a few kB) would otherwise fit the pipe.
+    plan.stdout.close()
+    _, stderr = plan.communicate(timeout=60)
+    assert plan.returncode == 141
+    assert stderr == b""
