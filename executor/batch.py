@@ -8,8 +8,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from executor.output_dir import make_output_dir
 from fcgrasp.errors import InputError
+from fcgrasp.output_dir import make_output_dir
 
 COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
 
@@ -55,7 +55,7 @@ def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=None) -
     """
     progress = sys.stderr if progress is None else progress
     _check_distinct_names(paths)
-    out = make_output_dir(out)
+    out = make_output_dir(out, "output directory")
     rows: dict[str, dict] = {}
     # Never more processes than scenarios: with fork, the pool starts all of them up front.
     with ProcessPoolExecutor(max_workers=max(1, min(jobs, len(paths)))) as pool:

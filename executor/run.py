@@ -19,8 +19,8 @@ import numpy as np
 import pinocchio as pin
 
 from executor.cli.output import SCHEMA, to_jsonable
-from executor.output_dir import make_output_dir
 from executor.scenario import Scenario
+from fcgrasp.output_dir import make_output_dir
 
 EXIT_HELD, EXIT_NEGATIVE = 0, 1
 
@@ -116,7 +116,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     from fcgrasp.planner import plan
     from fcgrasp.report import plan_document
 
-    out = make_output_dir(out)
+    out = make_output_dir(out, "output directory")
     timing: dict[str, float] = {}
     result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
 

@@ -22,7 +22,6 @@ pyplot, no global backend switch), so planning without figures never loads it.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -33,7 +32,7 @@ from shapely.geometry.base import BaseGeometry
 
 from fcgrasp import convex, planar
 from fcgrasp import figure_parts as parts
-from fcgrasp.errors import InputError
+from fcgrasp.output_dir import make_output_dir
 from fcgrasp.position import projections
 
 if TYPE_CHECKING:
@@ -45,7 +44,7 @@ if TYPE_CHECKING:
 
 def write_figures(plan: Plan, directory: str | Path) -> list[Path]:
     """Write the PNGs described in the module docstring; return their paths in order."""
-    directory = _prepare(Path(directory))
+    directory = make_output_dir(directory, "--figures")
     if not plan.grasps:
         return []
     stem = Path(plan.polyhedron.source).stem
@@ -58,19 +57,6 @@ def write_figures(plan: Plan, directory: str | Path) -> list[Path]:
             parts.save(_draw_pi_p(plan, grasp), directory / f"{stem}_grasp{rank}_pi_p.png")
         )
     return written
-
-
-def _prepare(directory: Path) -> Path:
-    """The output directory, created; :class:`InputError` when it cannot be."""
-    if directory.exists() and not directory.is_dir():
-        raise InputError(f"--figures {directory}: not a directory")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise InputError(f"--figures {directory}: cannot create ({error.strerror})") from None
-    if not os.access(directory, os.W_OK | os.X_OK):
-        raise InputError(f"--figures {directory}: not writable")
-    return directory
 
 
 def _title(plan: Plan, grasp: Grasp, plane: str) -> str:
