@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -33,8 +34,13 @@ import pinocchio as pin
 from executor.hand import Hand
 from executor.hand_collision import Scene
 from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
+from executor.json_fields import JsonFields
 from executor.kinematics import fingertips
+from executor.plan_file import PlannedContacts, grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
+
+if TYPE_CHECKING:
+    from fcgrasp.planner import Plan as PlannerPlan
 
 
 @dataclass(frozen=True)
@@ -74,41 +80,50 @@ class Report:
     start: int | None = None
 
 
-def _contacts(grasp: dict, index: int) -> PlannedGrasp:
-    try:
-        by_finger = {int(c["finger"]): c for c in grasp["contacts"]}
-        rows = [by_finger[f] for f in (1, 2, 3)]
-        points = np.array([row["point"] for row in rows], dtype=float)
-        normals = np.array([row["normal"] for row in rows], dtype=float)
-    except KeyError as error:
-        raise InputError(f"grasp {index}: missing {error.args[0]!r} (fingers 1, 2, 3)") from None
-    except (TypeError, ValueError) as error:
-        raise InputError(f"grasp {index}: malformed contacts ({error})") from None
-    if points.shape != (3, 3) or normals.shape != (3, 3) or not np.all(np.isfinite(points)):
-        raise InputError(f"grasp {index}: expected three 3-D points and normals")
-    lengths = np.linalg.norm(normals, axis=1)
-    if not np.all(np.isfinite(lengths)) or np.any(lengths < 1e-9):
-        raise InputError(f"grasp {index}: a contact normal is zero or not finite")
-    return PlannedGrasp(index, points, normals / lengths[:, None])
+def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | None = None) -> Plan:
+    """The object and the grasps (in rank order) of a planner JSON document (schema 1).
 
-
-def parse_plan(document: dict, base: Path | None = None) -> Plan:
-    """The object and the grasps (in rank order) of a planner JSON document."""
-    if document.get("schema") != 1:
-        raise InputError(f"plan: expected schema 1, got {document.get('schema')!r}")
-    try:
-        source = str(document["object"]["source"])
-        scale = float(document["object"].get("scale", 1.0))
-    except (KeyError, TypeError, ValueError):
-        raise InputError("plan: missing or malformed object.source / object.scale") from None
-    grasps = document.get("grasps")
-    if grasps is None:
-        grasps = [] if document.get("grasp") is None else [document["grasp"]]
-    if not isinstance(grasps, list):
-        raise InputError("plan: 'grasps' must be a list")
+    Read with JSON's types (:mod:`executor.plan_file`); ``fields`` names the
+    file in the errors (default: "plan"). A relative mesh path that does not
+    exist as given is taken relative to ``base``, the plan file's directory.
+    """
+    fields = fields or JsonFields(Path("plan"))
+    fields.schema(document)
+    obj = fields.field(document, "object")
+    source = fields.field(obj, "source", "object")
+    if not isinstance(source, str) or not source:
+        raise fields.error("object.source", "a mesh file name", source)
+    scale = fields.number(obj.get("scale", 1.0), "object.scale")
+    if not scale > 0:
+        raise fields.error("object.scale", "a positive number", scale)
+    grasps = tuple(
+        _planned_grasp(grasp_contacts(fields, grasp, f"grasps[{k}]"), k, fields)
+        for k, grasp in enumerate(planned_grasps(document, fields))
+    )
     if base is not None and not Path(source).is_absolute() and not Path(source).exists():
         source = str(base / source)
-    return Plan(source, scale, tuple(_contacts(g, k) for k, g in enumerate(grasps)))
+    return Plan(source, scale, grasps)
+
+
+def from_planner(planned: PlannerPlan, scale: float = 1.0) -> Plan:
+    """The reach stage's view of a plan in memory: its mesh (at ``scale``) and verified grasps."""
+    grasps = tuple(
+        PlannedGrasp(k, np.array(grasp.points, dtype=float), grasp.normals)
+        for k, grasp in enumerate(planned.grasps)
+    )
+    return Plan(planned.polyhedron.source, scale, grasps)
+
+
+def _planned_grasp(contacts: PlannedContacts, index: int, fields: JsonFields) -> PlannedGrasp:
+    """A grasp's contacts as arrays, the normals made unit (finite, non-zero)."""
+    points, normals = np.array(contacts.points), np.array(contacts.normals)
+    lengths = np.linalg.norm(normals, axis=1)
+    if not (np.isfinite(points).all() and np.isfinite(lengths).all() and (lengths > 1e-9).all()):
+        raise InputError(
+            f"{fields.source}: grasps[{index}]: contact points and normals must be finite, "
+            "the normals non-zero"
+        )
+    return PlannedGrasp(index, points, normals / lengths[:, None])
 
 
 def object_pose(values: list[float] | None, min_z: float) -> pin.SE3:

@@ -107,7 +107,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
     from executor.hand import default_hand, load_hand
-    from executor.reach import parse_plan
+    from executor.reach import from_planner
     from executor.reach_report import document as reach_document
     from executor.sim_object import WOOD_DENSITY, mass_properties
     from executor.simulation import GraspToExecute, simulate
@@ -143,7 +143,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     t = time.perf_counter()
     hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
     chosen, tried, grasp, swapped, approach = reach_with_swaps(
-        hand, parse_plan(plan_doc), _pose_values(pose), scenario.settings
+        hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
     )
     reach_doc = reach_document(hand, chosen, [r for r, _ in tried])
     reach_doc["fingers_swapped"] = swapped

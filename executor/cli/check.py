@@ -12,8 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from executor.cli.common import JsonFields, read_json
+from executor.cli.common import read_json
 from executor.cli.output import print_json
+from executor.json_fields import JsonFields
 from fcgrasp.errors import InputError
 
 

@@ -13,9 +13,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executor.cli.common import JsonFields
+from executor.cli.common import read_plan
 from executor.cli.output import format_table, print_json
-from executor.cli.plan_input import grasp_contacts, read_plan
+from executor.json_fields import JsonFields
+from executor.plan_file import grasp_contacts
 
 MIN_DIRECTIONS, MAX_DIRECTIONS = 4, 4096
 """Capacity directions: one LP each (~6 ms), so 4096 take ~25 s."""

@@ -13,8 +13,9 @@ import argparse
 import math
 from pathlib import Path
 
+from executor.cli.common import read_json
 from executor.cli.output import format_table, print_json
-from executor.cli.plan_input import check_for_reach, read_plan
+from executor.json_fields import JsonFields
 from executor.object_pose import check_pose_values
 from executor.reach_report import document
 
@@ -43,9 +44,7 @@ def run(args: argparse.Namespace) -> int:
     pose = args.object_pose
     if pose is not None:
         pose = list(check_pose_values(pose, "--object-pose"))
-    plan_doc, fields = read_plan(args.plan)
-    check_for_reach(plan_doc, fields)
-    plan = parse_plan(plan_doc, base=args.plan.parent)
+    plan = parse_plan(read_json(args.plan), base=args.plan.parent, fields=JsonFields(args.plan))
     hand = default_hand()
     chosen, tried = reach_plan(hand, plan, pose)
     if args.json:

@@ -122,18 +122,17 @@ def test_l_extrusion_is_touched_by_the_fingertips_alone(tmp_path):
 def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     """Fingers that cannot open 15 cm out of their contacts: the reach stage says so."""
     from executor.hand import default_hand
-    from executor.reach import parse_plan
+    from executor.reach import from_planner
     from executor.run import reach_with_swaps, support_faces_at
     from executor.simulation import SimSettings
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
-    from fcgrasp.report import plan_document
 
     polyhedron = load_polyhedron(OBJECTS / "tetrahedron.stl")
     polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, np.eye(4)))
-    document = {"schema": 1, **plan_document(plan(polyhedron, 0.5))}
     settings = SimSettings(open_distance=0.15, approach_gap=0.15)
-    chosen, tried, *_ = reach_with_swaps(default_hand(), parse_plan(document), None, settings)
+    planned = from_planner(plan(polyhedron, 0.5))
+    chosen, tried, *_ = reach_with_swaps(default_hand(), planned, None, settings)
     assert chosen is None
     first, swapped = tried[0]
     assert not swapped and first.reason.startswith("no clear approach: finger 1 retracts only")

@@ -40,16 +40,15 @@ def box_grasp():
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
     from executor.hand import default_hand
-    from executor.reach import parse_plan, reach_plan
+    from executor.reach import from_planner, reach_plan
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
-    from fcgrasp.report import plan_document
 
     polyhedron = load_polyhedron(ROOT / "scenarios" / "objects" / "box.obj")
-    document = {"schema": 1, **plan_document(plan(polyhedron, 0.5, top_k=4))}
+    planned = from_planner(plan(polyhedron, 0.5, top_k=4))
     hand = default_hand()
-    chosen, _ = reach_plan(hand, parse_plan(document))
-    grasp = parse_plan(document).grasps[chosen.grasp_index]
+    chosen, _ = reach_plan(hand, planned)
+    grasp = planned.grasps[chosen.grasp_index]
     mass = 0.168
     solution = solve_forces(
         ForceProblem(grasp.points, grasp.normals, 0.5, polyhedron.center_of_mass, mass=mass)

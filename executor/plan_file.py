@@ -1,16 +1,14 @@
-"""Plan files (``fcgrasp plan --json``) as ``forces`` and ``reach`` read them: typed or refused.
+"""The grasps of a plan document (``fcgrasp plan --json``), read with JSON's own types.
 
-Each reader checks the parts its command uses, with JSON's own types (a
-number, not "0.5"; finger 1, not 1.7 or true), and raises
-:class:`~fcgrasp.errors.InputError` naming the file and the key.
+A number is a number, not "0.5"; a finger is 1, not 1.7 or true. Every error
+is an :class:`~fcgrasp.errors.InputError` naming the file and the key.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
-from executor.cli.common import JsonFields, read_json
+from executor.json_fields import JsonFields
 from fcgrasp.errors import InputError
 
 FINGERS = [1, 2, 3]
@@ -25,12 +23,12 @@ class PlannedContacts:
     normals: list[list[float]]
 
 
-def read_plan(path: Path) -> tuple[dict, JsonFields]:
-    """The plan document (schema 1) and its field reader."""
-    document = read_json(path)
-    fields = JsonFields(path)
-    fields.schema(document)
-    return document, fields
+def planned_grasps(document: dict, fields: JsonFields) -> list[dict]:
+    """The document's grasps in rank order: ``grasps``, else the one ``grasp`` (may be none)."""
+    grasps = document.get("grasps")
+    if grasps is None:
+        grasps = [] if fields.field(document, "grasp") is None else [document["grasp"]]
+    return fields.objects(grasps, "grasps")
 
 
 def grasp_contacts(fields: JsonFields, grasp, key: str) -> PlannedContacts:
@@ -51,19 +49,3 @@ def grasp_contacts(fields: JsonFields, grasp, key: str) -> PlannedContacts:
         points=[rows[f][0][0] for f in FINGERS],
         normals=[rows[f][0][1] for f in FINGERS],
     )
-
-
-def check_for_reach(document: dict, fields: JsonFields) -> None:
-    """What ``reach`` reads: object.source, object.scale and every grasp's contacts."""
-    obj = fields.field(document, "object")
-    source = fields.field(obj, "source", "object")
-    if not isinstance(source, str) or not source:
-        raise fields.error("object.source", "a mesh file name", source)
-    scale = fields.number(obj.get("scale", 1.0), "object.scale")
-    if not scale > 0:
-        raise fields.error("object.scale", "a positive number", scale)
-    grasps = document.get("grasps")
-    if grasps is None:
-        grasps = [] if fields.field(document, "grasp") is None else [document["grasp"]]
-    for k, grasp in enumerate(fields.objects(grasps, "grasps")):
-        grasp_contacts(fields, grasp, f"grasps[{k}]")
