@@ -36,6 +36,7 @@ from executor.hand_collision import Scene
 from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
 from executor.json_fields import JsonFields
 from executor.kinematics import fingertips
+from executor.object_pose import check_pose_values
 from executor.plan_file import PlannedContacts, grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
 
@@ -105,8 +106,11 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
     return Plan(source, scale, grasps)
 
 
-def from_planner(planned: PlannerPlan, scale: float = 1.0) -> Plan:
-    """The reach stage's view of a plan in memory: its mesh (at ``scale``) and verified grasps."""
+def from_planner(planned: PlannerPlan, scale: float) -> Plan:
+    """The reach stage's view of a plan in memory: its mesh and verified grasps.
+
+    ``scale`` is the one the polyhedron was loaded with: reach reloads the mesh.
+    """
     grasps = tuple(
         PlannedGrasp(k, np.array(grasp.points, dtype=float), grasp.normals)
         for k, grasp in enumerate(planned.grasps)
@@ -130,9 +134,7 @@ def object_pose(values: list[float] | None, min_z: float) -> pin.SE3:
     """World pose of the object: X Y Z ROLL PITCH YAW (m, rad), or on the table by default."""
     if values is None:
         return pin.SE3(np.eye(3), np.array([0.0, 0.0, -min_z]))
-    values = [float(v) for v in values]
-    if len(values) != 6 or not all(math.isfinite(v) for v in values):
-        raise InputError("object pose: expected six finite numbers X Y Z ROLL PITCH YAW")
+    values = check_pose_values(values, "object pose")
     return pin.SE3(pin.rpy.rpyToMatrix(*values[3:]), np.array(values[:3]))
 
 

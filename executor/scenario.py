@@ -143,8 +143,8 @@ def _check_duration(settings: SimSettings) -> None:
     steps = seconds / settings.time_step
     if steps > MAX_STEPS:
         raise InputError(
-            f"scenario keys 'execution.hold_time' and 'time_step': {seconds:g} s simulated "
-            f"in steps of {settings.time_step:g} s is {steps:.3g} steps, more than "
+            f"scenario keys 'execution.hold_time' and 'execution.time_step': {seconds:g} s "
+            f"simulated in steps of {settings.time_step:g} s is {steps:.3g} steps, more than "
             f"{MAX_STEPS:g} (shorten hold_time or lengthen time_step)"
         )
 

@@ -83,7 +83,7 @@ class Plan:
         unbuilt = [ranked.reason for ranked in self.ranking if ranked.quality is None]
         if len(unbuilt) == len(self.ranking):
             more = f" (and {len(unbuilt) - 1} more sets)" if len(unbuilt) > 1 else ""
-            head = f"no accepted set has a grasp plane (§3.3) with mu = {self.mu:.2f}"
+            head = f"no accepted set has a grasp plane with mu = {self.mu:.2f}"
             return f"{head}: {unbuilt[0]}{more}"
         return (
             f"no accepted set gave a verified force-closure grasp with mu = {self.mu:.2f} "

@@ -131,7 +131,7 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     polyhedron = load_polyhedron(OBJECTS / "tetrahedron.stl")
     polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, np.eye(4)))
     settings = SimSettings(open_distance=0.15, approach_gap=0.15)
-    planned = from_planner(plan(polyhedron, 0.5))
+    planned = from_planner(plan(polyhedron, 0.5), scale=1.0)
     chosen, tried, *_ = reach_with_swaps(default_hand(), planned, None, settings)
     assert chosen is None
     first, swapped = tried[0]

@@ -92,7 +92,10 @@ def test_pose_and_disturbances(tmp_path):
         (f"[object]\n{MESH}\n[execution]\ntime_step = 10.0\n", "execution.time_step"),
         (f"[object]\n{MESH}\n[execution]\nlift_height = 1e6\n", "execution.lift_height"),
         (f"[object]\n{MESH}\n[execution]\nhold_time = 1e9\n", "execution.hold_time"),
-        (f"[object]\n{MESH}\n[execution]\ntime_step = 1e-12\n", "time_step"),
+        (
+            f"[object]\n{MESH}\n[execution]\ntime_step = 1e-12\n",
+            "'execution.hold_time' and 'execution.time_step'",
+        ),
     ],
 )
 def test_bad_scenarios_name_the_key(tmp_path, text, key):

@@ -45,7 +45,7 @@ def box_grasp():
     from fcgrasp.planner import plan
 
     polyhedron = load_polyhedron(ROOT / "scenarios" / "objects" / "box.obj")
-    planned = from_planner(plan(polyhedron, 0.5, top_k=4))
+    planned = from_planner(plan(polyhedron, 0.5, top_k=4), scale=1.0)
     hand = default_hand()
     chosen, _ = reach_plan(hand, planned)
     grasp = planned.grasps[chosen.grasp_index]

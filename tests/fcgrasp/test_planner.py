@@ -120,7 +120,7 @@ def test_no_grasp_plane_is_the_reason_given():
     result = plan(polyhedron_from_arrays(*_arrays(shapes.regular_tetrahedron(0.08))), 4.0)
     assert not result.grasps and not result.failures
     assert [r.face_set.kind for r in result.ranking] == ["double-opposite-parallel"]
-    assert result.reason.startswith("no accepted set has a grasp plane (§3.3) with mu = 4.00: 3.3:")
+    assert result.reason.startswith("no accepted set has a grasp plane with mu = 4.00: 3.3: a_")
     assert result.reason.endswith(result.ranking[0].reason)
 
 
