@@ -22,7 +22,7 @@ from executor.grasp_map import (
     pyramid_rows,
 )
 from fcgrasp.errors import InputError
-from fcgrasp.limits import check_cone_edges, check_mu
+from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths
 
 DEFAULT_CONE_SIDES = 8
 DEFAULT_MARGIN = 0.2
@@ -159,11 +159,7 @@ def _validate(problem: ForceProblem, k: int, values: dict) -> None:
         raise InputError("a force problem needs at least one contact")
     if values["normals"].shape != (k, 3):
         raise InputError("each contact needs one normal [nx, ny, nz]")
-    lengths = np.linalg.norm(values["normals"], axis=1)
-    if (lengths < 1e-12).any():
-        raise InputError("a contact normal has zero length")
-    if not np.isfinite(lengths).all():  # e.g. [1e300, 1e300, 0]: its length overflows
-        raise InputError("a contact normal is too long to normalise (its length overflows)")
+    normal_lengths(values["normals"])
     for name, shape in (("center_of_mass", (3,)), ("gravity", (3,)), ("external_wrench", (6,))):
         if values[name].shape != shape:
             raise InputError(f"{name.replace('_', ' ')} must have {shape[0]} values")

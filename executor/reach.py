@@ -39,6 +39,7 @@ from executor.kinematics import fingertips
 from executor.object_pose import check_pose_values
 from executor.plan_file import PlannedContacts, grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
+from fcgrasp.limits import normal_lengths
 
 if TYPE_CHECKING:
     from fcgrasp.planner import Plan as PlannerPlan
@@ -121,12 +122,13 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
 def _planned_grasp(contacts: PlannedContacts, index: int, fields: JsonFields) -> PlannedGrasp:
     """A grasp's contacts as arrays, the normals made unit (finite, non-zero)."""
     points, normals = np.array(contacts.points), np.array(contacts.normals)
-    lengths = np.linalg.norm(normals, axis=1)
-    if not (np.isfinite(points).all() and np.isfinite(lengths).all() and (lengths > 1e-9).all()):
-        raise InputError(
-            f"{fields.source}: grasps[{index}]: contact points and normals must be finite, "
-            "the normals non-zero"
-        )
+    where = f"{fields.source}: grasps[{index}]"
+    if not (np.isfinite(points).all() and np.isfinite(normals).all()):
+        raise InputError(f"{where}: contact points and normals must be finite")
+    try:
+        lengths = normal_lengths(normals)
+    except InputError as error:
+        raise InputError(f"{where}: {error}") from None
     return PlannedGrasp(index, points, normals / lengths[:, None])
 
 

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from fcgrasp.errors import InputError
-from fcgrasp.limits import check_cone_edges, check_mu
+from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths
 
 DEFAULT_CONE_EDGES = 8
 INTERIOR_TOLERANCE = 1e-9
@@ -142,11 +142,7 @@ def _validate(points, normals, mu, center_of_mass, torque_scale, cone_edges) -> 
     values = np.concatenate([points.ravel(), normals.ravel(), center_of_mass])
     if not np.isfinite(values).all():
         raise InputError("contact points, normals and centre of mass must be finite")
-    lengths = np.linalg.norm(normals, axis=1)
-    if (lengths < 1e-12).any():
-        raise InputError("a contact normal has zero length")
-    if not np.isfinite(lengths).all():  # e.g. [1e300, 1e300, 0]: its length overflows
-        raise InputError("a contact normal is too long to normalise (its length overflows)")
+    normal_lengths(normals)
     check_mu(mu, zero_ok=True)
     if not (np.isfinite(torque_scale) and torque_scale > 0):
         raise InputError(f"the torque scale must be positive, got {torque_scale}")

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 import numbers
 
+import numpy as np
+
 from fcgrasp.errors import InputError
 
 MAX_MU = 1000.0
@@ -18,6 +20,9 @@ MAX_MU = 1000.0
 
 MAX_CONE_EDGES = 64
 """Most edges of a linearised friction cone: cos(π/64) = 0.9988 of the round cone."""
+
+MIN_NORMAL_LENGTH = 1e-12
+"""A contact normal shorter than this has no direction."""
 
 
 def check_mu(mu: float, zero_ok: bool = False) -> float:
@@ -39,3 +44,13 @@ def check_cone_edges(count: int, what: str = "cone edges") -> int:
     if not (integral and 3 <= count <= MAX_CONE_EDGES):
         raise InputError(f"{what} must be an integer >= 3 and <= {MAX_CONE_EDGES}, got {count}")
     return int(count)
+
+
+def normal_lengths(normals: np.ndarray) -> np.ndarray:
+    """The lengths of contact normals (rows), or :class:`InputError` for one without a direction."""
+    lengths = np.linalg.norm(normals, axis=1)
+    if (lengths < MIN_NORMAL_LENGTH).any():
+        raise InputError("a contact normal has zero length")
+    if not np.isfinite(lengths).all():  # e.g. [1e300, 1e300, 0]: its length overflows
+        raise InputError("a contact normal is too long to normalise (its length overflows)")
+    return lengths
