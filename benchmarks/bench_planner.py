@@ -33,11 +33,9 @@ the paper's example ``paper_example.obj`` at μ = 0.36), the table gives:
 
 ``--clock cpu`` times with the process's CPU time instead of wall time (less
 sensitive to other jobs on a shared machine). Then, on the paper's example,
-the time of each stage of a plan: the selection
-(:func:`fcgrasp.selection.select_face_sets`), the ranking
-(:func:`fcgrasp.planner.rank`), the best set's contacts and its closure test,
-and the whole plan timed on its own (targets: selection and whole plan under
-20 ms).
+the time of the selection (:func:`fcgrasp.selection.select_face_sets`), of
+the ranking (:func:`fcgrasp.planner.rank`), of the returned grasp's closure
+test, and of the whole plan (targets: selection and whole plan under 20 ms).
 """
 
 from __future__ import annotations
@@ -51,7 +49,6 @@ from pathlib import Path
 import numpy as np
 
 from fcgrasp.closure import DEFAULT_CONE_EDGES, check_force_closure
-from fcgrasp.contacts import construct_contacts
 from fcgrasp.frames import face_polygon, face_rings
 from fcgrasp.loading import load_polyhedron
 from fcgrasp.planner import DEFAULT_SECURITY_DISTANCE, plan, rank
@@ -132,13 +129,19 @@ def run_sampler(
     return SamplerRun(first_seconds if found else elapsed, first_samples, found, best)
 
 
+def fresh_polyhedron(path: Path) -> Polyhedron:
+    """The object loaded anew, the face caches cleared: a plan's first run on it."""
+    polyhedron = load_polyhedron(path)
+    face_polygon.cache_clear()
+    face_rings.cache_clear()
+    return polyhedron
+
+
 def heuristic_runs(path: Path, mu: float, repeats: int):
     """(median seconds of plan(top_k=1) on a freshly loaded polyhedron, its first grasp)."""
     times, grasp = [], None
     for _ in range(repeats):
-        polyhedron = load_polyhedron(path)
-        face_polygon.cache_clear()
-        face_rings.cache_clear()
+        polyhedron = fresh_polyhedron(path)
         start = CLOCK()
         result = plan(polyhedron, mu, top_k=1)
         times.append(CLOCK() - start)
@@ -158,46 +161,30 @@ def closure_seconds(polyhedron: Polyhedron, grasp, mu: float, repeats: int = 30)
     return statistics.median(times)
 
 
-def stage_seconds(path: Path, mu: float) -> dict[str, float]:
-    """Seconds of each stage of one plan(top_k=1) on a freshly loaded polyhedron."""
-    polyhedron = load_polyhedron(path)
-    face_polygon.cache_clear()
-    face_rings.cache_clear()
+def front_stages(path: Path, mu: float) -> tuple[float, float]:
+    """Seconds of the selection and of the ranking of one plan, on a fresh polyhedron."""
+    polyhedron = fresh_polyhedron(path)
     tol = Tolerances.for_size(object_size(polyhedron))
     start = CLOCK()
     face_sets = select_face_sets(polyhedron, mu)
     selected = CLOCK()
-    ranking = rank(face_sets, polyhedron, mu, DEFAULT_SECURITY_DISTANCE, tol)
-    ranked = CLOCK()
-    best = next(r for r in ranking if r.quality is not None)
-    construction = construct_contacts(best.plane, best.face_set.kind, tol)
-    built = CLOCK()
-    normals = np.array([face.normal for face in best.face_set.faces])
-    check_force_closure(
-        construction.points, normals, mu, polyhedron.center_of_mass, polyhedron.torque_scale
-    )
-    checked = CLOCK()
-    fresh = load_polyhedron(path)
-    face_polygon.cache_clear()
-    face_rings.cache_clear()
-    whole_start = CLOCK()
-    plan(fresh, mu, top_k=1)
-    return {
-        "selection (§3.1-§3.2, select_face_sets)": selected - start,
-        "ranking (§3.3 grasp planes, Q; rank)": ranked - selected,
-        "contacts of the best set (§4)": built - ranked,
-        "closure test of its grasp": checked - built,
-        "whole plan (plan, top_k=1)": CLOCK() - whole_start,
-    }
+    rank(face_sets, polyhedron, mu, DEFAULT_SECURITY_DISTANCE, tol)
+    return selected - start, CLOCK() - selected
 
 
 def print_stages(path: Path, mu: float, repeats: int) -> None:
-    """The median time of each stage of a plan, and the targets for selection and plan."""
-    runs = [stage_seconds(path, mu) for _ in range(repeats)]
-    print(f"\n{path.stem}, mu = {mu} (median of {repeats}, fresh polyhedron each run):")
+    """Median times of a plan's stages and of the whole plan, with the targets of two."""
+    fronts = [front_stages(path, mu) for _ in range(repeats)]
+    whole, grasp = heuristic_runs(path, mu, repeats)
+    stages = {
+        "selection (§3.1-§3.2, select_face_sets)": statistics.median(f[0] for f in fronts),
+        "ranking (§3.3 grasp planes, Q; rank)": statistics.median(f[1] for f in fronts),
+        "closure test of the returned grasp": closure_seconds(load_polyhedron(path), grasp, mu),
+        "whole plan (plan, top_k=1)": whole,
+    }
     targets = ("selection (§3.1-§3.2, select_face_sets)", "whole plan (plan, top_k=1)")
-    for label in runs[0]:
-        seconds = statistics.median(run[label] for run in runs)
+    print(f"\n{path.stem}, mu = {mu} (median of {repeats}, fresh polyhedron each run):")
+    for label, seconds in stages.items():
         verdict = "met" if 1e3 * seconds < PAPER_TARGET_MS else "MISSED"
         target = f"  (target < {PAPER_TARGET_MS:.0f} ms: {verdict})" if label in targets else ""
         print(f"  {label:<42} {1e3 * seconds:7.2f} ms{target}")
@@ -242,7 +229,7 @@ def main() -> None:
         t_heur = statistics.median(heuristic_times)
         first_times = [r.first_seconds for r in runs]
         t_mean, t_median = statistics.fmean(first_times), statistics.median(first_times)
-        t_error = statistics.stdev(first_times) / len(runs) ** 0.5
+        t_error = statistics.stdev(first_times) / len(runs) ** 0.5 if len(runs) > 1 else 0.0
         samples = statistics.fmean(r.first_samples for r in runs)
         eps_samp = statistics.median(r.best_epsilon for r in runs)
         found = sum(r.best_epsilon > 0 for r in runs)
