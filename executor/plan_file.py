@@ -18,7 +18,6 @@ FINGERS = [1, 2, 3]
 class PlannedContacts:
     """One grasp's contacts in finger order 1, 2, 3 (object frame, inward normals)."""
 
-    fingers: tuple[int, ...]
     points: list[list[float]]
     normals: list[list[float]]
 
@@ -34,18 +33,16 @@ def planned_grasps(document: dict, fields: JsonFields) -> list[dict]:
 def grasp_contacts(fields: JsonFields, grasp, key: str) -> PlannedContacts:
     """The contacts of ``grasp`` (at ``key`` in the document), in finger order 1, 2, 3."""
     contacts = fields.objects(fields.field(grasp, "contacts", key), f"{key}.contacts")
-    rows = {}
+    fingers, rows = [], {}
     for k, contact in enumerate(contacts):
         where = f"{key}.contacts[{k}]"
         finger = fields.integer(fields.field(contact, "finger", where), f"{where}.finger")
         point = fields.vector(fields.field(contact, "point", where), 3, f"{where}.point")
         normal = fields.vector(fields.field(contact, "normal", where), 3, f"{where}.normal")
-        rows.setdefault(finger, []).append((point, normal))
-    found = sorted(f for f, entries in rows.items() for _ in entries)
-    if found != FINGERS:
-        raise InputError(f"{fields.source}: {key} needs fingers 1, 2 and 3, got {found}")
+        fingers.append(finger)
+        rows[finger] = (point, normal)
+    if sorted(fingers) != FINGERS:
+        raise InputError(f"{fields.source}: {key} needs fingers 1, 2 and 3, got {sorted(fingers)}")
     return PlannedContacts(
-        fingers=tuple(FINGERS),
-        points=[rows[f][0][0] for f in FINGERS],
-        normals=[rows[f][0][1] for f in FINGERS],
+        points=[rows[f][0] for f in FINGERS], normals=[rows[f][1] for f in FINGERS]
     )

@@ -16,7 +16,7 @@ from pathlib import Path
 from executor.cli.common import read_plan
 from executor.cli.output import format_table, print_json
 from executor.json_fields import JsonFields
-from executor.plan_file import grasp_contacts
+from executor.plan_file import FINGERS, grasp_contacts
 
 MIN_DIRECTIONS, MAX_DIRECTIONS = 4, 4096
 """Capacity directions: one LP each (~6 ms), so 4096 take ~25 s."""
@@ -65,7 +65,7 @@ def problem_from_plan(document: dict, fields: JsonFields, **overrides):
     contacts = grasp_contacts(fields, grasp, "grasp")
     options = {key: value for key, value in overrides.items() if value is not None}
     return ForceProblem(
-        contacts.points, contacts.normals, mu, com, fingers=contacts.fingers, **options
+        contacts.points, contacts.normals, mu, com, fingers=tuple(FINGERS), **options
     )
 
 
