@@ -17,7 +17,7 @@ from executor.grasp_map import STANDARD_GRAVITY
 from executor.object_pose import check_pose_values
 from executor.simulation import Disturbance, SimSettings
 from fcgrasp.errors import InputError
-from fcgrasp.limits import MAX_MU
+from fcgrasp.limits import check_mu
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -150,16 +150,23 @@ def _check_duration(settings: SimSettings) -> None:
 
 
 def _mu(value: float) -> float:
-    """A positive friction coefficient up to MAX_MU (its cone is a half-space by then)."""
-    why = "its cone is a half-space to 0.06 deg by then"
-    return _at_most("object.mu", _positive("object.mu", value), MAX_MU, "", why)
+    """The friction coefficient as the planner takes it (:func:`fcgrasp.limits.check_mu`)."""
+    try:
+        return check_mu(_positive("object.mu", value))
+    except InputError as error:
+        raise InputError(f"scenario key 'object.mu': {error}") from None
 
 
 def _mass(value: float) -> float:
-    """A positive mass whose weight the force QP can take (MAX_LOAD)."""
-    limit = MAX_LOAD / abs(STANDARD_GRAVITY[2])
-    why = f"its weight within the force QP's {MAX_LOAD:g} N"
-    return _at_most("object.mass", _positive("object.mass", value), limit, " kg", why)
+    """A positive mass whose weight the force QP can take (MAX_LOAD newtons)."""
+    mass = _positive("object.mass", value)
+    weight = mass * abs(STANDARD_GRAVITY[2])
+    if weight > MAX_LOAD:
+        raise InputError(
+            f"scenario key 'object.mass': {mass:g} kg weighs {weight:.4g} N, "
+            f"more than the force QP's {MAX_LOAD:g} N"
+        )
+    return mass
 
 
 def _disturbances(raw: list) -> tuple[Disturbance, ...]:
