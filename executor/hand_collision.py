@@ -96,6 +96,11 @@ class ObjectDistance:
     on_object: np.ndarray
 
 
+def palm_object(hand: Hand):
+    """The palm's collision object (a box on the palm frame)."""
+    return next(o for o in hand.collision_model.geometryObjects if o.name.startswith("palm"))
+
+
 def shape_kind(hand: Hand, geometry: int) -> str:
     """ "palm", "tip" or "phalanx" for a collision geometry index."""
     name = hand.collision_model.geometryObjects[geometry].name
@@ -140,6 +145,11 @@ def object_distances(
             )
         )
     return out
+
+
+def highest_point(geometry, pose: pin.SE3) -> float:
+    """The highest world z of a box, cylinder (axis z) or sphere at a pose (they are symmetric)."""
+    return 2.0 * float(pose.translation[2]) - lowest_point(geometry, pose)
 
 
 def lowest_point(geometry, pose: pin.SE3) -> float:

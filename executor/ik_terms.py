@@ -22,6 +22,7 @@ from executor.hand_collision import (
     TABLE_MARGIN,
     Scene,
     object_distances,
+    palm_object,
     shape_kind,
 )
 from executor.kinematics import WORLD_ALIGNED, point_jacobian
@@ -148,7 +149,7 @@ def _table_points(hand: Hand) -> list[tuple[int, np.ndarray, float]]:
     """(frame id, offset in the frame, clearance) of the points kept above the table."""
     model = hand.model
     points = []
-    palm = next(o for o in hand.collision_model.geometryObjects if o.name.startswith("palm"))
+    palm = palm_object(hand)
     half = palm.geometry.halfSide
     for sx in (-1, 1):
         for sy in (-1, 1):

@@ -32,7 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from executor.hand import Hand
-from executor.hand_collision import Scene
+from executor.hand_collision import Scene, highest_point, palm_object
 from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
 from executor.json_fields import JsonFields
 from executor.kinematics import fingertips
@@ -161,9 +161,8 @@ def hand_span(hand: Hand) -> float:
 
 def palm_top(hand: Hand, wrist: pin.SE3) -> float:
     """The highest world z of the palm box with the palm frame at ``wrist``."""
-    palm = next(o for o in hand.collision_model.geometryObjects if o.name.startswith("palm"))
-    pose = wrist * palm.placement
-    return float(pose.translation[2] + np.abs(pose.rotation[2]) @ palm.geometry.halfSide)
+    palm = palm_object(hand)
+    return highest_point(palm.geometry, wrist * palm.placement)
 
 
 def _margins(hand: Hand, q: np.ndarray) -> dict[str, float]:
