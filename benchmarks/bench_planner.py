@@ -31,6 +31,10 @@ the paper's example ``paper_example.obj`` at μ = 0.36), the table gives:
   with that same test, so its time is at least one test and the ratio can
   never exceed this bound, however fast the rest of the heuristic is.
 
+``--equal-quality SEEDS`` adds a table of the sampler's mean time to a triple
+whose ε is at least the heuristic's (at most ``--quality-samples`` draws a
+seed), and its ratio to the heuristic's time: the speed-up at equal quality.
+
 ``--clock cpu`` times with the process's CPU time instead of wall time (less
 sensitive to other jobs on a shared machine). Then, on the paper's example,
 the time of the selection (:func:`fcgrasp.selection.select_face_sets`), of
@@ -129,6 +133,46 @@ def run_sampler(
     return SamplerRun(first_seconds if found else elapsed, first_samples, found, best)
 
 
+def seconds_to_quality(
+    polyhedron: Polyhedron, mu: float, seed: int, epsilon: float, max_samples: int
+) -> tuple[float, bool]:
+    """Seconds the sampler takes to a force-closure triple with ε >= ``epsilon``; found or not."""
+    rng = np.random.default_rng(seed)
+    start = CLOCK()
+    sampler = UniformSampler(polyhedron)
+    com, rho = polyhedron.center_of_mass, polyhedron.torque_scale
+    for _ in range(max_samples):
+        points, normals = sampler.draw(rng)
+        closure = check_force_closure(points, normals, mu, com, rho, DEFAULT_CONE_EDGES)
+        if closure.force_closure and closure.epsilon >= epsilon:
+            return CLOCK() - start, True
+    return CLOCK() - start, False
+
+
+def print_equal_quality(measured, seeds: int, max_samples: int) -> None:
+    """The sampler's time to a grasp as good as the heuristic's (ε at least as high)."""
+    print(
+        f"\nsampler to a grasp with ε >= the heuristic's: mean over {seeds} seeds, at most "
+        f"{max_samples} samples each (> when a seed found none: the mean is then a lower bound)"
+    )
+    header = (
+        f"{'object':<17} {'ε heur':>7} {'heur (ms)':>9} {'sampler (ms)':>13} "
+        f"{'found':>6} {'ratio':>7}"
+    )
+    print(header)
+    print("-" * len(header))
+    for name, path, mu, t_heur, eps_heur in measured:
+        polyhedron = load_polyhedron(path)
+        runs = [seconds_to_quality(polyhedron, mu, s, eps_heur, max_samples) for s in range(seeds)]
+        mean = statistics.fmean(t for t, _ in runs)
+        found = sum(ok for _, ok in runs)
+        mark = ">" if found < seeds else ""
+        print(
+            f"{name:<17} {eps_heur:>7.4f} {1e3 * t_heur:>9.1f} {mark + f'{1e3 * mean:.1f}':>13} "
+            f"{f'{found}/{seeds}':>6} {mark + f'{mean / t_heur:.0f}':>7}"
+        )
+
+
 def fresh_polyhedron(path: Path) -> Polyhedron:
     """The object loaded anew, the face caches cleared: a plan's first run on it."""
     polyhedron = load_polyhedron(path)
@@ -197,6 +241,16 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=60, help="sampler seeds")
     parser.add_argument("--max-samples", type=int, default=20_000, help="sampler cap per seed")
     parser.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="timer")
+    parser.add_argument(
+        "--equal-quality",
+        type=int,
+        default=0,
+        metavar="SEEDS",
+        help="also time the sampler to a grasp as good as the heuristic's, over SEEDS seeds",
+    )
+    parser.add_argument(
+        "--quality-samples", type=int, default=3000, help="sampler cap per seed for that table"
+    )
     args = parser.parse_args()
     global CLOCK
     CLOCK = time.perf_counter if args.clock == "wall" else time.process_time
@@ -214,7 +268,7 @@ def main() -> None:
     )
     print(header)
     print("-" * len(header))
-    reached = []
+    reached, measured = [], []
     for name, path, mu in cases:
         first, grasp = heuristic_runs(path, mu, args.repeats)
         polyhedron = load_polyhedron(path)
@@ -238,6 +292,7 @@ def main() -> None:
         median_mark = ">" if sum(not r.found for r in runs) > len(runs) // 2 else ""
         if t_mean / t_heur >= RATIO_TARGET:
             reached.append(name)
+        measured.append((name, path, mu, t_heur, eps_heur))
         mean_text = f"{mean_mark}{1e3 * t_mean:.1f} ± {1e3 * t_error:.1f}"
         print(
             f"{name:<17} {mu:>4} {1e3 * t_heur:>9.1f} {eps_heur:>7.4f} {mean_text:>15} "
@@ -251,6 +306,8 @@ def main() -> None:
         f" ({', '.join(reached) or 'none'})"
     )
 
+    if args.equal_quality:
+        print_equal_quality(measured, args.equal_quality, args.quality_samples)
     print_stages(PAPER_EXAMPLE, 0.36, args.repeats)
 
 
