@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from executor.cli.output import SCHEMA, to_jsonable
-from executor.scenario import Scenario
+from executor.scenario import Scenario, check_mass
 from fcgrasp.output_dir import make_output_dir
 
 EXIT_HELD, EXIT_NEGATIVE = 0, 1
@@ -129,13 +129,16 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale)
     pose = object_pose(scenario, polyhedron)
     polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, pose))
+    mass = scenario.mass
+    if mass is None:  # checked before any file is written, as the scenario's own mass is
+        volume = polyhedron.mesh.volume
+        mass = check_mass(volume * WOOD_DENSITY, f"the default mass ({volume:.4g} m^3 of wood)")
     planned = plan(
         polyhedron, scenario.mu, top_k=scenario.top_k, security_distance=scenario.security_distance
     )
     plan_doc = {"schema": SCHEMA, **plan_document(planned, scale=scenario.scale)}
     _write(out / "plan.json", plan_doc)
     timing["plan"] = time.perf_counter() - started
-    mass = scenario.mass if scenario.mass is not None else polyhedron.mesh.volume * WOOD_DENSITY
     result.update(mass=mass, mu=scenario.mu, object_pose=pose)
     if not planned.grasps:
         return finish(f"no grasp: {planned.reason}", "plan")

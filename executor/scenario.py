@@ -158,13 +158,15 @@ def _mu(value: float) -> float:
 
 
 def _mass(value: float) -> float:
-    """A positive mass whose weight the force QP can take (MAX_LOAD newtons)."""
-    mass = _positive("object.mass", value)
+    return check_mass(_positive("object.mass", value), "scenario key 'object.mass'")
+
+
+def check_mass(mass: float, what: str) -> float:
+    """A mass whose weight the force QP can take (MAX_LOAD newtons); ``what`` names it."""
     weight = mass * abs(STANDARD_GRAVITY[2])
     if weight > MAX_LOAD:
         raise InputError(
-            f"scenario key 'object.mass': {mass:g} kg weighs {weight:.4g} N, "
-            f"more than the force QP's {MAX_LOAD:g} N"
+            f"{what}: {mass:g} kg weighs {weight:.4g} N, more than the force QP's {MAX_LOAD:g} N"
         )
     return mass
 

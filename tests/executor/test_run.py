@@ -93,6 +93,18 @@ def test_too_heavy_scenario_is_infeasible_with_the_reason(tmp_path, capsys):
     assert "too low" in result["reason"]
 
 
+def test_a_default_mass_too_heavy_for_the_qp_stops_before_any_file(tmp_path, capsys):
+    # The 5 cm cube scaled x200 is 1000 m^3: 7e5 kg of wood, 6.9e6 N > the QP's 1e6 N.
+    scenario = _short(tmp_path, "cube.stl", extra="scale = 200\n")
+    out = tmp_path / "out"
+    code = main(["run", str(scenario), "--out", str(out)])
+    assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "the default mass (1000 m^3 of wood): 700000 kg weighs 6.867e+06 N" in err
+    assert not (out / "plan.json").exists()
+
+
 def test_tetrahedron_is_held_by_its_fingertips_alone(tmp_path):
     """The thumb's distal joint is 4 deg from its limit at the grasp: the approach must not
     swing the thumb round (it once started 83 mm from its contact and swept its distal
