@@ -148,6 +148,21 @@ def test_run_out_that_is_not_writable_exits_2(tmp_path, capsys, monkeypatch):
     _one_line_error(capsys, ["run", path, "--out", out], f"output directory {out}: not writable")
 
 
+def test_a_urdf_that_urdfdom_refuses_gives_one_line_with_its_reason(tmp_path, capfd):
+    # urdfdom wrote two "Error: ... at line N in joint.cpp" lines of its own to fd 2.
+    robot = tmp_path / "hand.urdf"
+    robot.write_text(
+        '<robot name="x"><link name="a"/><link name="b"/><joint name="j" type="revolute">'
+        '<parent link="a"/><child link="b"/></joint></robot>'
+    )
+    path = _write(tmp_path, f'[object]\n{MESH}\n[hand]\nurdf = "hand.urdf"\n')
+    code = main(["run", str(path), "--out", str(tmp_path / "out")])
+    captured = capfd.readouterr()
+    assert code == 2 and captured.out == ""
+    assert captured.err.count("\n") == 1
+    assert "hand.urdf: not a valid URDF hand model (Joint [j] is of type REVOLUTE" in captured.err
+
+
 def test_run_with_a_hand_urdf_that_is_not_one_exits_2(tmp_path, capsys):
     # Pinocchio's ValueError went up as a traceback, after urdfdom's own error lines.
     not_urdf = tmp_path / "hand.urdf"
