@@ -4,9 +4,11 @@ An auxiliary plane is given by two orthonormal 3-D axes; its 2-D coordinates
 of a point p are (p · x, p · y) (the plane's position along its normal does
 not matter for orthogonal projections). A region *on a face* lives in the
 face's own 2-D frame (:attr:`Face.frame`); :class:`FaceMap` takes it to a plane
-and back, and :func:`project_face` gives a face's projection as a shapely
-region. :func:`face_polygon` and :func:`face_rings` give the face (optionally
-shrunk by the security distance) for §3.3's sections.
+and back, :func:`project_pieces` takes the faces' convex pieces to a plane,
+and :func:`project_face` gives a face's projection as a shapely region.
+:func:`thumb_plane` is §3.1-§3.2's plane Π_s parallel to A3.
+:func:`face_polygon` and :func:`face_rings` give the face (optionally shrunk
+by the security distance) for §3.3's sections.
 """
 
 from __future__ import annotations
@@ -56,6 +58,11 @@ def frame_from_x(x: np.ndarray, normal: np.ndarray) -> PlaneFrame:
     x = np.asarray(x, dtype=float) - (np.asarray(x) @ normal) * normal
     x /= math.sqrt(x @ x)
     return PlaneFrame(x=x, y=cross(normal, x))
+
+
+def thumb_plane(n3: np.ndarray, x: np.ndarray | None) -> PlaneFrame:
+    """Π_s: the plane parallel to A3, with x axis ``x`` (any axis when None)."""
+    return frame_from_x(np.eye(3)[int(np.argmin(np.abs(n3)))] if x is None else x, n3)
 
 
 @lru_cache(maxsize=4096)
@@ -141,6 +148,15 @@ class FaceMap:
         if first >= second:
             return self.m00 / first, self.m10 / first
         return self.m01 / second, self.m11 / second
+
+
+def project_pieces(faces, frame: PlaneFrame, maps=None) -> tuple[list[convex.Polygon], ...]:
+    """The faces' convex pieces projected on a plane (flat pieces for an edge-on face)."""
+    maps = maps or [FaceMap.of(face, frame) for face in faces]
+    return tuple(
+        [face_map.apply(piece) for piece in face.convex_pieces]
+        for face, face_map in zip(faces, maps, strict=True)
+    )
 
 
 def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:

@@ -121,10 +121,11 @@ def table_1_of(
 
     :func:`fcgrasp.orientation.select_by_orientation` (φ, types, thumb,
     half-space), then the nested-projection exclusion of §3.1
-    (:func:`fcgrasp.position.fingers_nested`) for non-parallel and simple sets.
+    (:func:`fcgrasp.nesting.fingers_nested`) for non-parallel and simple sets.
     """
     from fcgrasp import position
     from fcgrasp.loading import polyhedron_from_arrays
+    from fcgrasp.nesting import fingers_nested
     from fcgrasp.orientation import TYPE_NAMES, in_front_matrix, select_by_orientation
     from fcgrasp.selection import HALF_SPACE_TOLERANCE, object_size
 
@@ -141,7 +142,7 @@ def table_1_of(
     ):
         trio = (faces[f1], faces[f2], faces[thumb])
         name = TYPE_NAMES[kind]
-        if name != DOUBLE and position.fingers_nested(trio, tolerances) is not None:
+        if name != DOUBLE and fingers_nested(trio, tolerances) is not None:
             continue
         triple = tuple(sorted(face.id + 1 for face in trio))
         result[triple] = (name, faces[thumb].id + 1)

@@ -1,13 +1,15 @@
 """§3.2: selection of face sets by their relative positions, and the region F^s.
 
-One function per type of set. Each returns a :class:`PositionResult`: the
-verdict with the rejecting step, and for accepted sets the plane Π_s, framed
-so that its x axis is the direction of the line e_A1A2 that §3.3 needs
-(n_b^s, e or L_c, or n_2^s), and the auxiliary region F^s.
+One function per type of set: :func:`non_parallel` and
+:func:`simple_opposite_parallel` here (each after §3.1's nesting exclusion,
+:mod:`fcgrasp.nesting`), :func:`fcgrasp.double_parallel.double_opposite_parallel`
+for double sets. Each returns a :class:`PositionResult`: the verdict with the
+rejecting step, and for accepted sets the plane Π_s, framed so that its x
+axis is the direction of the line e_A1A2 that §3.3 needs (n_b^s, e or L_c, or
+n_2^s), and the auxiliary region F^s.
 
 The regions are faces' convex pieces clipped by bands, strips and swept
-regions (:mod:`fcgrasp.convex`); the double sets' hull-containment and ray
-tests, which run once or twice per plan, stay in shapely.
+regions (:mod:`fcgrasp.convex`).
 
 Decisions where the paper is ambiguous (docs/planner.md):
 
@@ -18,13 +20,12 @@ Decisions where the paper is ambiguous (docs/planner.md):
 * F^s of a non-parallel set: the rays from c^l_ig are taken as full lines
   (the face lies behind the centroid, against n_i^l). When a refinement step
   comes out empty the band of step 5 is kept.
-* Double sets, step 3: a set is accepted when neither convex hull of A1^s,
-  A2^s contains the other, or when the larger meets A3^s; otherwise step 4's
-  ray test decides, with the first crossing of the ray and the larger region.
 * Simple sets (A1 the thumb's opposite-parallel partner): step 2 intersects
   the strips along n_2^s of A^s_13 and A^s_2 (the garbled "A_1^s and A_3^s by
   A_2^s" reads as A^s_1 and A^s_3 replaced by A^s_13), and F^s is the convex
   hull of A^s_13 ∩ F^s_123 and A^s_2 ∩ F^s_123 (READING-NOTES point 4).
+
+The double sets' decision is in :mod:`fcgrasp.double_parallel`.
 """
 
 from __future__ import annotations
@@ -34,11 +35,10 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
-import shapely
-from shapely.geometry import LineString
 
 from fcgrasp import convex, planar
-from fcgrasp.frames import FaceMap, PlaneFrame, frame_from_x, project_face
+from fcgrasp.frames import FaceMap, PlaneFrame, project_face, project_pieces, thumb_plane
+from fcgrasp.nesting import nested_stage
 from fcgrasp.polyhedron import Face
 
 Y_AXIS = (0.0, 1.0)
@@ -102,70 +102,15 @@ def projections(faces: tuple[Face, Face, Face], frame: PlaneFrame, tol: Toleranc
     return tuple(project_face(face, frame, tol.area) for face in faces)
 
 
-def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
-    """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
-    frame = _thumb_plane(faces[2].normal, None)
-    return nested_stage(faces, frame, _plane_pieces(faces, frame), tol)
-
-
-def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | None:
-    """The nesting verdict from the fingers' projections on a plane parallel to A3.
-
-    Only fingers whose projected bounding boxes nest can nest, so the
-    containment test (:func:`_inside`) runs for those alone.
-    """
-    boxes = []
-    for pieces in pieces_s[:2]:
-        xs = [x for piece in pieces for x, _ in piece]
-        ys = [y for piece in pieces for _, y in piece]
-        boxes.append((min(xs), min(ys), max(xs), max(ys)))
-    slack = tol.length
-    for inner, outer in ((0, 1), (1, 0)):
-        (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[inner], boxes[outer]
-        boxed = ax0 >= bx0 - slack and ay0 >= by0 - slack and ax1 <= bx1 + slack
-        if (
-            boxed
-            and ay1 <= by1 + slack
-            and _inside(pieces_s[inner], pieces_s[outer], faces, frame, (inner, outer), tol)
-        ):
-            return f"3.1: A^s_{inner + 1} inside A^s_{outer + 1}"
-    return None
-
-
-def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) -> bool:
-    """Is one projected face inside another? By areas of the convex pieces' overlaps.
-
-    ``inner`` lies in ``outer`` when the overlap leaves at most ``tol.area`` of
-    it outside (the pieces of each face are disjoint). A projection without
-    area (a face seen edge-on) is a segment; shapely decides its containment.
-    """
-    area = sum(convex.area(piece) for piece in inner)
-    if area <= tol.area:
-        segment, region = (project_face(faces[i], frame, tol.area) for i in indices)
-        return planar.region_inside(segment, region, tol.area)
-    overlap = sum(
-        convex.area(convex.intersect(piece, other))
-        for piece in inner
-        for other in outer
-        if convex.area(other) > 0
-    )
-    return area - overlap <= tol.area
-
-
-def _thumb_plane(n3: np.ndarray, x: np.ndarray | None) -> PlaneFrame:
-    """Π_s: the plane parallel to A3, with x axis ``x`` (any axis when None)."""
-    return frame_from_x(np.eye(3)[int(np.argmin(np.abs(n3)))] if x is None else x, n3)
-
-
 def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
     """§3.1's nesting exclusion, then §3.2 for a set of non-parallel faces, steps 1-6, and F^s."""
     n1, n2, n3 = (face.normal for face in faces)
     n1s, n2s = unit(project_on_plane(n1, n3)), unit(project_on_plane(n2, n3))
     bisector = None if n1s is None or n2s is None else unit(n1s - n2s)
-    frame_s = _thumb_plane(n3, bisector)
-    verdict = _Verdict(faces, tol, frame_s)
+    frame_s = thumb_plane(n3, bisector)
+    verdict = Verdict(faces, tol, frame_s)
     maps_s = [FaceMap.of(face, frame_s) for face in faces]
-    pieces_s = _plane_pieces(faces, frame_s, maps_s)
+    pieces_s = project_pieces(faces, frame_s, maps_s)
     nested = nested_stage(faces, frame_s, pieces_s, tol)
     if nested is not None:
         return verdict(nested)
@@ -215,14 +160,14 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     refined = _refined_band(a_ig, f_ig, maps_s, maps_l, n_l, center_l, tol)
     return verdict(
         "accepted",
-        f_region=_hull_in_band(pieces_s, refined or f_ig),
+        f_region=hull_in_band(pieces_s, refined or f_ig),
         pieces_s=pieces_s,
         regions={"T^s_123": t_s, "T^l_123": t_l, "F^s_ig": f_ig, "frame_l": frame_l},
     )
 
 
 @dataclass(frozen=True)
-class _Verdict:
+class Verdict:
     """Builds the :class:`PositionResult` of one set on its plane Π_s."""
 
     faces: tuple[Face, Face, Face]
@@ -231,15 +176,6 @@ class _Verdict:
 
     def __call__(self, stage: str, **accepted) -> PositionResult:
         return PositionResult(stage, self.faces, self.tol, self.frame_s, **accepted)
-
-
-def _plane_pieces(faces, frame: PlaneFrame, maps=None) -> tuple[list[convex.Polygon], ...]:
-    """The faces' convex pieces projected on a plane (flat pieces for an edge-on face)."""
-    maps = maps or [FaceMap.of(face, frame) for face in faces]
-    return tuple(
-        [face_map.apply(piece) for piece in face.convex_pieces]
-        for face, face_map in zip(faces, maps, strict=True)
-    )
 
 
 def _band_pieces(pieces, face_map: FaceMap, axis, interval) -> list[convex.Polygon]:
@@ -288,7 +224,7 @@ def _preimage(pieces, face_map: FaceMap, region: convex.Polygon, radius: float):
     return _band_pieces(pieces, shifted, direction, (lo, hi))
 
 
-def _hull_in_band(pieces_by_face, interval) -> convex.Polygon:
+def hull_in_band(pieces_by_face, interval) -> convex.Polygon:
     """F^s: the convex hull of the parts of the projected regions inside the band (y)."""
     points = [
         point
@@ -341,47 +277,13 @@ def _line_heights(pieces, map_l: FaceMap, point, direction, map_s: FaceMap):
     return _extent([ends], map_s, Y_AXIS)
 
 
-def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
-    """§3.2 for a set of double opposite-parallel faces (steps 1-4), and F^s."""
-    n3 = faces[2].normal
-    first = frame_from_x(np.eye(3)[int(np.argmin(np.abs(n3)))], n3)
-    a1, a2, a3 = projections(faces, first, tol)
-    hull = shapely.union(a1, a2).convex_hull  # U
-    if hull.intersection(a3).area <= tol.area:
-        return _Verdict(faces, tol, first)("3.2 double step 2: U ∩ A^s_3 empty")
-    stage = _double_containment_stage(a1, a2, a3, tol)
-    if stage != "accepted":
-        return _Verdict(faces, tol, first)(stage)
-
-    # F^s: direction of L_c (centroids of the smaller finger region and of A3^s) or of e.
-    small, big = (a1, a2) if a1.area <= a2.area else (a2, a1)
-    c_small, c3 = planar.centroid(small), planar.centroid(a3)
-    lc = (
-        planar.line(c_small, c3 - c_small, tol.radius) if np.linalg.norm(c3 - c_small) > 0 else None
-    )
-    uses_lc = lc is not None and lc.intersects(big)
-    direction_2d = c3 - c_small if uses_lc else _bridge_edge_direction(hull, small, big, c3, tol)
-    frame_s = frame_from_x(first.lift(direction_2d), n3)
-    verdict = _Verdict(faces, tol, frame_s)
-    pieces_s = _plane_pieces(faces, frame_s)
-    f_band = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.length)
-    if f_band is None:
-        return verdict("3.2 double: F^s_ig empty")
-    return verdict(
-        "accepted",
-        f_region=_hull_in_band(pieces_s, f_band),
-        pieces_s=pieces_s,
-        regions={"F^s_ig": f_band, "e_A1A2": "L_c" if uses_lc else "e"},
-    )
-
-
 def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
     """§3.1's nesting exclusion, then §3.2 for a simple opposite-parallel set (A1 opposite A3)."""
     n2, n3 = faces[1].normal, faces[2].normal
     n2s = unit(project_on_plane(n2, n3))
-    frame_s = _thumb_plane(n3, n2s)
-    verdict = _Verdict(faces, tol, frame_s)
-    pieces_s = _plane_pieces(faces, frame_s)
+    frame_s = thumb_plane(n3, n2s)
+    verdict = Verdict(faces, tol, frame_s)
+    pieces_s = project_pieces(faces, frame_s)
     nested = nested_stage(faces, frame_s, pieces_s, tol)
     if nested is not None:
         return verdict(nested)
@@ -397,48 +299,7 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
         return verdict("3.2 simple step 2: F^s_123 empty")
     return verdict(
         "accepted",
-        f_region=_hull_in_band((a13, pieces_s[1]), f_band),
+        f_region=hull_in_band((a13, pieces_s[1]), f_band),
         pieces_s=pieces_s,
         regions={"F^s_123": f_band, "A^s_13": a13},
     )
-
-
-def _double_containment_stage(a1, a2, a3, tol: Tolerances) -> str:
-    """Steps 3-4 for double sets: the hull containment and the ray r_c test."""
-    hull1, hull2 = a1.convex_hull, a2.convex_hull
-    if planar.region_inside(hull1, hull2, tol.area):
-        small, big, name = a1, a2, "A^s_2"
-    elif planar.region_inside(hull2, hull1, tol.area):
-        small, big, name = a2, a1, "A^s_1"
-    else:
-        return "accepted"
-    if big.intersection(a3).area > tol.area:
-        return "accepted"
-    start, c3 = planar.centroid(small), planar.centroid(a3)
-    direction = c3 - start
-    if np.linalg.norm(direction) == 0:
-        return "3.2 double step 4: r_c undefined (c^s_1 = c^s_3)"
-    ray = LineString([start, start + tol.radius * direction / np.linalg.norm(direction)])
-    hits = planar.coordinates(ray.intersection(big))
-    if len(hits) == 0:
-        return f"3.2 double step 4: r_c does not meet {name}"
-    first = float(np.min(np.linalg.norm(hits - start, axis=1)))
-    if first < np.linalg.norm(direction):
-        return f"3.2 double step 4: r_c meets {name} before c^s_3"
-    return "accepted"
-
-
-def _bridge_edge_direction(hull, small, big, c3, tol: Tolerances) -> np.ndarray:
-    """Direction of the edge of U closest to c^s_3 joining a vertex of each finger region."""
-    ring = np.asarray(hull.exterior.coords)[:-1]
-    best, best_distance = None, np.inf
-    for start, end in zip(ring, np.roll(ring, -1, axis=0), strict=True):
-        on_small = [small.distance(shapely.Point(p)) <= tol.length for p in (start, end)]
-        on_big = [big.distance(shapely.Point(p)) <= tol.length for p in (start, end)]
-        if (on_small[0] and on_big[1]) or (on_big[0] and on_small[1]):
-            distance = LineString([start, end]).distance(shapely.Point(c3))
-            if distance < best_distance:
-                best, best_distance = end - start, distance
-    if best is None:  # U has no bridging edge: one region's hull holds the other's
-        return planar.centroid(big) - planar.centroid(small)
-    return best

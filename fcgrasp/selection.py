@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fcgrasp import orientation, position
+from fcgrasp import double_parallel, orientation, position
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
 
@@ -75,7 +75,7 @@ def _position_stage(trio, kind: str, phi: float, polyhedron: Polyhedron, tol) ->
     """§3.2 for the set's type (non-parallel and simple sets first check §3.1's nesting)."""
     procedure = {
         "non-parallel": position.non_parallel,
-        "double-opposite-parallel": position.double_opposite_parallel,
+        "double-opposite-parallel": double_parallel.double_opposite_parallel,
         "simple-opposite-parallel": position.simple_opposite_parallel,
     }[kind]
     result = procedure(trio, polyhedron.center_of_mass, tol)

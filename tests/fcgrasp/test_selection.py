@@ -14,7 +14,8 @@ from fcgrasp.closure import check_force_closure, contact_wrenches
 from fcgrasp.contacts import construct_contacts
 from fcgrasp.grasp_plane import GraspPlaneError, build_grasp_plane
 from fcgrasp.loading import polyhedron_from_arrays
-from fcgrasp.position import Tolerances, fingers_nested
+from fcgrasp.nesting import fingers_nested
+from fcgrasp.position import Tolerances
 from fcgrasp.selection import object_size, select_face_sets
 
 

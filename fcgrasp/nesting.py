@@ -1,0 +1,71 @@
+"""§3.1: the exclusion of nested finger projections, A1^s ⊂ A2^s (or the reverse).
+
+The fingers' faces are projected on a plane Π_s parallel to A3; a set whose
+projection of one finger's face lies inside the other's is rejected. The
+test compares bounding boxes first, then areas of the faces' convex pieces'
+overlaps (:mod:`fcgrasp.convex`); a face seen edge-on is a segment whose
+containment shapely decides. §3.2's non-parallel and simple procedures
+(:mod:`fcgrasp.position`) run it on their own Π_s; double sets handle
+containment in their steps 3-4 (:mod:`fcgrasp.double_parallel`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from fcgrasp import convex, planar
+from fcgrasp.frames import PlaneFrame, project_face, project_pieces, thumb_plane
+from fcgrasp.polyhedron import Face
+
+if TYPE_CHECKING:
+    from fcgrasp.position import Tolerances
+
+
+def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
+    """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
+    frame = thumb_plane(faces[2].normal, None)
+    return nested_stage(faces, frame, project_pieces(faces, frame), tol)
+
+
+def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | None:
+    """The nesting verdict from the fingers' projections on a plane parallel to A3.
+
+    Only fingers whose projected bounding boxes nest can nest, so the
+    containment test (:func:`_inside`) runs for those alone.
+    """
+    boxes = []
+    for pieces in pieces_s[:2]:
+        xs = [x for piece in pieces for x, _ in piece]
+        ys = [y for piece in pieces for _, y in piece]
+        boxes.append((min(xs), min(ys), max(xs), max(ys)))
+    slack = tol.length
+    for inner, outer in ((0, 1), (1, 0)):
+        (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[inner], boxes[outer]
+        boxed = ax0 >= bx0 - slack and ay0 >= by0 - slack and ax1 <= bx1 + slack
+        if (
+            boxed
+            and ay1 <= by1 + slack
+            and _inside(pieces_s[inner], pieces_s[outer], faces, frame, (inner, outer), tol)
+        ):
+            return f"3.1: A^s_{inner + 1} inside A^s_{outer + 1}"
+    return None
+
+
+def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) -> bool:
+    """Is one projected face inside another? By areas of the convex pieces' overlaps.
+
+    ``inner`` lies in ``outer`` when the overlap leaves at most ``tol.area`` of
+    it outside (the pieces of each face are disjoint). A projection without
+    area (a face seen edge-on) is a segment; shapely decides its containment.
+    """
+    area = sum(convex.area(piece) for piece in inner)
+    if area <= tol.area:
+        segment, region = (project_face(faces[i], frame, tol.area) for i in indices)
+        return planar.region_inside(segment, region, tol.area)
+    overlap = sum(
+        convex.area(convex.intersect(piece, other))
+        for piece in inner
+        for other in outer
+        if convex.area(other) > 0
+    )
+    return area - overlap <= tol.area
