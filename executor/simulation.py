@@ -16,8 +16,8 @@ Phases (docs/execution.md):
    on the object's centre of mass, world frame) start at times counted from
    the start of this phase.
 
-Held: at the end, the object's pose relative to the palm differs from the one
-at the end of the squeeze by less than 1 cm and 10 deg.
+Held or dropped: :mod:`executor.sim_verdict`; the settings, the grasp and the
+result: :mod:`executor.sim_types`.
 """
 
 from __future__ import annotations
@@ -25,85 +25,29 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import trimesh
 
 from executor.approach import Approach, retract
 from executor.hand import Hand
 from executor.hand_collision import Scene
-from executor.kinematics import fingertips
 from executor.sim_hand import HandBody, load_hand_body
 from executor.sim_log import StepLog, render_picture, start_state_logs, stop_state_logs
-from executor.sim_object import (
-    MassProperties,
-    create_object_body,
-    pose_from_pybullet,
-    push,
-    redirected_output,
+from executor.sim_object import create_object_body, pose_from_pybullet, push, redirected_output
+from executor.sim_types import (
+    Disturbance,  # noqa: F401  (executor/scenario.py imports it from here, for now)
+    GraspToExecute,
+    SimResult,
+    SimSettings,
 )
+from executor.sim_verdict import PEAK_EVERY, Peaks, relative, tips_in_object, verdict
 from executor.torques import hand_torques
 
-HELD_DISTANCE = 0.01
-HELD_ANGLE = math.radians(10.0)
 PHASES = ("settle", "close", "squeeze", "lift", "hold")
-PEAK_EVERY = 10
-"""Steps between two samples of the object's pose in the hand during lift and hold (peaks)."""
 CONTACTS_EVERY = 10
 """Steps between two looks at the hand's contacts (``touched``), besides the logged steps."""
-
-
-@dataclass(frozen=True)
-class Disturbance:
-    """A force (N) and torque (N m) on the centre of mass, world frame, from ``start`` (s)."""
-
-    force: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    torque: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    start: float = 0.0
-    duration: float = 0.0
-
-
-@dataclass(frozen=True)
-class SimSettings:
-    """Time step (s), solver iterations, phase durations (s) and gains of the execution."""
-
-    time_step: float = 1.0 / 2000.0
-    solver_iterations: int = 100
-    lift_height: float = 0.10
-    hold_time: float = 2.0
-    disturbances: tuple[Disturbance, ...] = ()
-    settle_time: float = 0.2
-    close_time: float = 0.4
-    squeeze_time: float = 0.3
-    lift_time: float = 1.0
-    open_distance: float = 0.02
-    approach_gap: float = 0.002
-    bandwidth: float = 100.0
-    damping_ratio: float = 1.0
-    log_every: int = 10
-
-
-@dataclass(frozen=True, eq=False)
-class GraspToExecute:
-    """The object (object-frame mesh, mass properties, μ, world pose) and the hand's grasp.
-
-    ``q`` is the IK configuration (Pinocchio order); ``forces`` (3, 3) the QP's
-    forces of fingers 1, 2, 3 on the object and ``points`` (3, 3) the contacts,
-    both in the object frame.
-    """
-
-    mesh: trimesh.Trimesh
-    properties: MassProperties
-    mu: float
-    pose: np.ndarray
-    q: np.ndarray
-    forces: np.ndarray
-    points: np.ndarray
-    normals: np.ndarray
-    approach: Approach | None = None
 
 
 def approach_for(hand: Hand, grasp: GraspToExecute, settings: SimSettings) -> Approach:
@@ -114,51 +58,6 @@ def approach_for(hand: Hand, grasp: GraspToExecute, settings: SimSettings) -> Ap
         hand, grasp.q, grasp.normals @ rotation.T, settings.open_distance,
         settings.approach_gap, scene,
     )  # fmt: skip
-
-
-@dataclass
-class SimResult:
-    """Held or not, and what happened on the way (SI units, degrees where named _deg)."""
-
-    held: bool
-    reason: str | None
-    phases: dict[str, dict] = field(default_factory=dict)
-    touched_links: list[str] = field(default_factory=list)
-    touched: dict[str, dict] = field(default_factory=dict)
-    fingers: list[dict] = field(default_factory=list)
-    approach: dict = field(default_factory=dict)
-    disturbances: list[dict] = field(default_factory=list)
-    collision_shape: str = "convex hull"
-    steps: int = 0
-    simulated_time: float = 0.0
-    wall_time: float = 0.0
-    phase_wall_times: dict[str, float] = field(default_factory=dict)
-    settings: dict = field(default_factory=dict)
-
-    def as_dict(self) -> dict:
-        return {
-            "held": self.held,
-            "reason": self.reason,
-            "phases": self.phases,
-            "touched_links": self.touched_links,
-            "touched": self.touched,
-            "fingers": self.fingers,
-            "approach": self.approach,
-            "disturbances": self.disturbances,
-            "collision_shape": self.collision_shape,
-            "steps": self.steps,
-            "simulated_time": self.simulated_time,
-            "wall_time": self.wall_time,
-            "phase_wall_times": self.phase_wall_times,
-            "settings": self.settings,
-        }
-
-
-def _relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
-    """Distance (m) and angle (rad) between two 4x4 poses."""
-    delta = np.linalg.inv(a) @ b
-    cosine = np.clip((np.trace(delta[:3, :3]) - 1.0) / 2.0, -1.0, 1.0)
-    return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(math.acos(cosine))
 
 
 class _Run:
@@ -326,7 +225,7 @@ def simulate(
     try:
         n = {name: max(1, round(getattr(settings, f"{name}_time") / dt)) for name in PHASES}
         samples: dict[str, np.ndarray] = {}
-        peaks = _Peaks(run.disturbance_steps, n["hold"])
+        peaks = Peaks(run.disturbance_steps, n["hold"])
         run.position_control(run.q_open[7:])
         for phase in PHASES:
             wall = time.perf_counter()
@@ -355,8 +254,8 @@ def simulate(
                     peaks.record(phase, k, run.in_hand(), samples["squeeze_in_hand"])
             world1, wrist1 = run.object_pose(), run.hand_body.wrist()
             in_hand0, in_hand1 = np.linalg.inv(wrist0) @ world0, np.linalg.inv(wrist1) @ world1
-            moved, turned = _relative(world0, world1)
-            slid, slid_angle = _relative(in_hand0, in_hand1)
+            moved, turned = relative(world0, world1)
+            slid, slid_angle = relative(in_hand0, in_hand1)
             phases[phase] = {
                 "duration": n[phase] * dt,
                 "object_displacement": moved,
@@ -371,11 +270,11 @@ def simulate(
             if phase in ("squeeze", "hold"):
                 samples[phase] = forces_sum / max(1, force_samples)
             samples[f"{phase}_in_hand"] = in_hand1
-            samples[f"{phase}_tips"] = _tips_in_object(hand, run.hand_body.pinocchio_q(), world1)
+            samples[f"{phase}_tips"] = tips_in_object(hand, run.hand_body.pinocchio_q(), world1)
             walls[phase] = time.perf_counter() - wall
         if out_dir is not None:
             render_picture(run.client, Path(out_dir) / "grasp.png", run.object_pose()[:3, 3])
-        result = _verdict(run, samples, phases, peaks)
+        result = verdict(run, samples, phases, peaks)
     finally:
         run.close()
     result.phases, result.phase_wall_times = phases, walls
@@ -389,98 +288,3 @@ def simulate(
         "bandwidth": settings.bandwidth, "damping_ratio": settings.damping_ratio,
     }  # fmt: skip
     return result
-
-
-class _Peaks:
-    """Largest motion of the object in the hand (from its pose at the end of squeeze).
-
-    Per phase (lift, hold), and per disturbance from its first hold step until
-    the next disturbance starts (or the hold ends).
-    """
-
-    def __init__(self, windows: list[tuple[int, int]], hold_steps: int) -> None:
-        starts = sorted({first for first, _ in windows} | {hold_steps})
-        self.windows = [(first, min(s for s in starts if s > first)) for first, _ in windows]
-        self.phases = {"lift": [0.0, 0.0], "hold": [0.0, 0.0]}
-        self.each = [[0.0, 0.0] for _ in windows]
-
-    def record(self, phase: str, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
-        """Step k of ``phase``: the object's pose in the hand against its squeeze-end pose."""
-        distance, angle = _relative(reference, in_hand)
-        peaks = [self.phases[phase]]
-        if phase == "hold":
-            peaks += [self.each[i] for i, (a, b) in enumerate(self.windows) if a <= k < b]
-        for peak in peaks:
-            peak[0], peak[1] = max(peak[0], distance), max(peak[1], angle)
-
-    @property
-    def largest(self) -> tuple[float, float]:
-        """(m, rad): the largest motion in the hand over lift and hold."""
-        return tuple(max(peak[i] for peak in self.phases.values()) for i in (0, 1))
-
-    def of(self, phase: str) -> dict:
-        return {
-            "max_relative_to_hand": self.phases[phase][0],
-            "max_relative_to_hand_deg": math.degrees(self.phases[phase][1]),
-        }
-
-    def disturbances(self, disturbances) -> list[dict]:
-        return [
-            {
-                "force": list(d.force),
-                "torque": list(d.torque),
-                "start": d.start,
-                "duration": d.duration,
-                "max_relative_to_hand": peak[0],
-                "max_relative_to_hand_deg": math.degrees(peak[1]),
-            }
-            for d, peak in zip(disturbances, self.each, strict=True)
-        ]
-
-
-def _tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.ndarray:
-    centres = fingertips(hand, q).centres
-    inverse = np.linalg.inv(object_pose)
-    return centres @ inverse[:3, :3].T + inverse[:3, 3]
-
-
-def _verdict(run: _Run, samples: dict, phases: dict, peaks: _Peaks) -> SimResult:
-    """Held: the object stayed within the limits of its squeeze-end pose in the hand all
-    through lift and hold (sampled every :data:`PEAK_EVERY` steps and at each phase's end)."""
-    distance, angle = peaks.largest
-    lifted = phases["hold"]["object_xyz_end"][2] - phases["settle"]["object_xyz_end"][2]
-    held = distance < HELD_DISTANCE and angle < HELD_ANGLE
-    reason = None
-    if not held:
-        height = (
-            f"it ended {lifted * 1e3:.1f} mm above where it rested"
-            if lifted > 1e-3
-            else "it ended on the table"
-        )
-        reason = (
-            f"dropped: the object moved up to {distance * 1e3:.1f} mm and "
-            f"{math.degrees(angle):.1f} deg relative to the hand during lift and hold (limits "
-            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); {height}"
-        )
-    slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
-    rotation = run.grasp.pose[:3, :3]
-    fingers = [
-        {
-            "finger": i + 1,
-            "planned_force": run.planned_world[i],
-            "measured_force_squeeze": samples["squeeze"][i],
-            "measured_force_hold": samples["hold"][i],
-            "planned_normal": float(run.planned_world[i] @ (rotation @ run.grasp.normals[i])),
-            "slip": float(slip[i]),
-        }
-        for i in range(3)
-    ]
-    return SimResult(
-        held=held,
-        reason=reason,
-        touched_links=sorted(run.touched),
-        touched=dict(sorted(run.touched.items())),
-        fingers=fingers,
-        approach=run.approach.as_dict(),
-        collision_shape=run.collision_shape,
-    )

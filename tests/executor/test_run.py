@@ -136,7 +136,7 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     from executor.hand import default_hand
     from executor.reach import from_planner
     from executor.run import reach_with_swaps, support_faces_at
-    from executor.simulation import SimSettings
+    from executor.sim_types import SimSettings
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
 

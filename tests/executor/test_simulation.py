@@ -9,7 +9,9 @@ import pytest
 import trimesh
 
 from executor.sim_object import mass_properties
-from executor.simulation import GraspToExecute, SimSettings, _Peaks, simulate
+from executor.sim_types import GraspToExecute, SimSettings
+from executor.sim_verdict import Peaks
+from executor.simulation import simulate
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -141,7 +143,7 @@ def test_a_world_torque_gives_angular_momentum_tau_t_about_the_world_axis(free_b
 
 
 def test_disturbance_steps_are_counted_from_the_hold(box_grasp):
-    from executor.simulation import Disturbance
+    from executor.sim_types import Disturbance
 
     hand, grasp = box_grasp
     settings = SimSettings(
@@ -251,7 +253,7 @@ def test_pybullet_sees_the_hand_as_the_reach_stage_does(tmp_path):
 
 def test_held_is_judged_on_the_largest_motion_in_lift_and_hold_not_only_at_the_end():
     """A 15 mm excursion during the hold that comes back counts, as does one during the lift."""
-    peaks = _Peaks(windows=[(5, 10)], hold_steps=20)
+    peaks = Peaks(windows=[(5, 10)], hold_steps=20)
     reference = np.eye(4)
     moved = np.eye(4)
     moved[0, 3] = 0.015
@@ -263,7 +265,7 @@ def test_held_is_judged_on_the_largest_motion_in_lift_and_hold_not_only_at_the_e
     assert peaks.disturbances([_Push()])[0]["max_relative_to_hand"] == pytest.approx(0.015)
     turned = np.eye(4)
     turned[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]  # 90 degrees about x
-    lift_only = _Peaks(windows=[], hold_steps=20)
+    lift_only = Peaks(windows=[], hold_steps=20)
     lift_only.record("lift", 1, turned, reference)
     assert lift_only.largest[1] == pytest.approx(np.pi / 2)
 

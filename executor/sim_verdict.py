@@ -1,0 +1,130 @@
+"""Held or dropped: the object's motion in the hand during lift and hold, and the verdict.
+
+Held: all through lift and hold (disturbances included), the object's pose in
+the palm frame stays within :data:`HELD_DISTANCE` (1 cm) and :data:`HELD_ANGLE`
+(10 deg) of its pose at the end of the squeeze, sampled every
+:data:`PEAK_EVERY` steps and at each phase's end (:class:`Peaks`, also per
+disturbance). :func:`verdict` turns those peaks, the fingertips' slip and the
+measured forces into the :class:`~executor.sim_types.SimResult` of a run.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from executor.hand import Hand
+from executor.kinematics import fingertips
+from executor.sim_types import SimResult
+
+if TYPE_CHECKING:
+    from executor.simulation import _Run
+
+HELD_DISTANCE = 0.01
+HELD_ANGLE = math.radians(10.0)
+PEAK_EVERY = 10
+"""Steps between two samples of the object's pose in the hand during lift and hold (peaks)."""
+
+
+def relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Distance (m) and angle (rad) between two 4x4 poses."""
+    delta = np.linalg.inv(a) @ b
+    cosine = np.clip((np.trace(delta[:3, :3]) - 1.0) / 2.0, -1.0, 1.0)
+    return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(math.acos(cosine))
+
+
+class Peaks:
+    """Largest motion of the object in the hand (from its pose at the end of squeeze).
+
+    Per phase (lift, hold), and per disturbance from its first hold step until
+    the next disturbance starts (or the hold ends).
+    """
+
+    def __init__(self, windows: list[tuple[int, int]], hold_steps: int) -> None:
+        starts = sorted({first for first, _ in windows} | {hold_steps})
+        self.windows = [(first, min(s for s in starts if s > first)) for first, _ in windows]
+        self.phases = {"lift": [0.0, 0.0], "hold": [0.0, 0.0]}
+        self.each = [[0.0, 0.0] for _ in windows]
+
+    def record(self, phase: str, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
+        """Step k of ``phase``: the object's pose in the hand against its squeeze-end pose."""
+        distance, angle = relative(reference, in_hand)
+        peaks = [self.phases[phase]]
+        if phase == "hold":
+            peaks += [self.each[i] for i, (a, b) in enumerate(self.windows) if a <= k < b]
+        for peak in peaks:
+            peak[0], peak[1] = max(peak[0], distance), max(peak[1], angle)
+
+    @property
+    def largest(self) -> tuple[float, float]:
+        """(m, rad): the largest motion in the hand over lift and hold."""
+        return tuple(max(peak[i] for peak in self.phases.values()) for i in (0, 1))
+
+    def of(self, phase: str) -> dict:
+        return {
+            "max_relative_to_hand": self.phases[phase][0],
+            "max_relative_to_hand_deg": math.degrees(self.phases[phase][1]),
+        }
+
+    def disturbances(self, disturbances) -> list[dict]:
+        return [
+            {
+                "force": list(d.force),
+                "torque": list(d.torque),
+                "start": d.start,
+                "duration": d.duration,
+                "max_relative_to_hand": peak[0],
+                "max_relative_to_hand_deg": math.degrees(peak[1]),
+            }
+            for d, peak in zip(disturbances, self.each, strict=True)
+        ]
+
+
+def tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.ndarray:
+    centres = fingertips(hand, q).centres
+    inverse = np.linalg.inv(object_pose)
+    return centres @ inverse[:3, :3].T + inverse[:3, 3]
+
+
+def verdict(run: _Run, samples: dict, phases: dict, peaks: Peaks) -> SimResult:
+    """Held: the object stayed within the limits of its squeeze-end pose in the hand all
+    through lift and hold (sampled every :data:`PEAK_EVERY` steps and at each phase's end)."""
+    distance, angle = peaks.largest
+    lifted = phases["hold"]["object_xyz_end"][2] - phases["settle"]["object_xyz_end"][2]
+    held = distance < HELD_DISTANCE and angle < HELD_ANGLE
+    reason = None
+    if not held:
+        height = (
+            f"it ended {lifted * 1e3:.1f} mm above where it rested"
+            if lifted > 1e-3
+            else "it ended on the table"
+        )
+        reason = (
+            f"dropped: the object moved up to {distance * 1e3:.1f} mm and "
+            f"{math.degrees(angle):.1f} deg relative to the hand during lift and hold (limits "
+            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); {height}"
+        )
+    slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
+    rotation = run.grasp.pose[:3, :3]
+    fingers = [
+        {
+            "finger": i + 1,
+            "planned_force": run.planned_world[i],
+            "measured_force_squeeze": samples["squeeze"][i],
+            "measured_force_hold": samples["hold"][i],
+            "planned_normal": float(run.planned_world[i] @ (rotation @ run.grasp.normals[i])),
+            "slip": float(slip[i]),
+        }
+        for i in range(3)
+    ]
+    return SimResult(
+        held=held,
+        reason=reason,
+        touched_links=sorted(run.touched),
+        touched=dict(sorted(run.touched.items())),
+        fingers=fingers,
+        approach=run.approach.as_dict(),
+        collision_shape=run.collision_shape,
+    )
