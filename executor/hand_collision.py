@@ -12,7 +12,11 @@ Rules (stated in docs/hand.md):
   :data:`TABLE_MARGIN` above the table plane z = 0;
 - fingertip spheres touch their contacts, so they may touch the object but
   penetrate it at most :data:`TIP_PENETRATION`, and may not go below the table;
-- shapes of different digits may not overlap (self-collision).
+- shapes of different digits may not overlap, and the palm box may not overlap
+  a digit's proximal phalanx, distal phalanx or fingertip (self-collision, both
+  at :data:`SELF_MARGIN`). A digit's base is not checked against the palm: it
+  hangs from the palm by one joint whose axis lies in the palm face, so it
+  always touches it (see :func:`palm_digit_shapes`).
 """
 
 from __future__ import annotations
@@ -190,21 +194,51 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
     return found
 
 
+def palm_digit_shapes(hand: Hand) -> list[int]:
+    """The digit shapes checked against the palm box: all but those one joint from the palm.
+
+    A shape whose joint hangs directly from the palm (the ``*_base`` cylinders:
+    the abduction joint sits on the palm face) always touches the palm, so it is
+    left out. The proximal phalanges are checked: their joint is 15 mm above the
+    palm face and their radius 9 mm, so over the whole abduction x flexion range
+    they stay at least 6 mm from the palm (measured with coal, the minimum at
+    90 deg flexion; 9.8-11.5 mm in the shipped scenarios' IK solutions). They
+    are checked anyway, at no cost to a legitimate pose. The distal phalanges
+    and fingertips can curl into the palm within the joint limits.
+    """
+    model = hand.model
+    palm = palm_object(hand)
+    return [
+        k
+        for k, obj in enumerate(hand.collision_model.geometryObjects)
+        if obj.name.startswith(tuple(digit + "_" for digit in DIGITS))
+        and obj.parentJoint != palm.parentJoint
+        and model.parents[obj.parentJoint] != palm.parentJoint
+    ]
+
+
 def _self_collisions(hand: Hand, poses: list[pin.SE3]) -> list[Collision]:
+    """Overlaps between shapes of different digits and between the palm and a digit."""
     objects = hand.collision_model.geometryObjects
     by_digit = {
         digit: [k for k, obj in enumerate(objects) if obj.name.startswith(digit + "_")]
         for digit in DIGITS
     }
+    pairs = [
+        (i, j)
+        for first, second in combinations(DIGITS, 2)
+        for i in by_digit[first]
+        for j in by_digit[second]
+    ]
+    palm = next(k for k, obj in enumerate(objects) if obj.name.startswith("palm"))
+    pairs += [(j, palm) for j in palm_digit_shapes(hand)]
     request, result = coal.DistanceRequest(), coal.DistanceResult()
     found = []
-    for first, second in combinations(DIGITS, 2):
-        for i in by_digit[first]:
-            for j in by_digit[second]:
-                result.clear()
-                d = coal.distance(
-                    objects[i].geometry, poses[i], objects[j].geometry, poses[j], request, result
-                )
-                if d < SELF_MARGIN:
-                    found.append(Collision(body_name(hand, i), body_name(hand, j), float(d)))
+    for i, j in pairs:
+        result.clear()
+        d = coal.distance(
+            objects[i].geometry, poses[i], objects[j].geometry, poses[j], request, result
+        )
+        if d < SELF_MARGIN:
+            found.append(Collision(body_name(hand, i), body_name(hand, j), float(d)))
     return found
