@@ -110,7 +110,8 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     from executor.reach import from_planner
     from executor.reach_report import document as reach_document
     from executor.sim_object import WOOD_DENSITY, mass_properties
-    from executor.simulation import GraspToExecute, simulate
+    from executor.sim_types import GraspToExecute
+    from executor.simulation import simulate
     from executor.torques import grasp_torques
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan

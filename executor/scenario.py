@@ -15,7 +15,7 @@ from pathlib import Path
 from executor.force_problem import MAX_LOAD
 from executor.grasp_map import STANDARD_GRAVITY
 from executor.object_pose import check_pose_values
-from executor.simulation import Disturbance, SimSettings
+from executor.sim_types import Disturbance, SimSettings
 from fcgrasp.errors import InputError
 from fcgrasp.limits import check_mu
 
