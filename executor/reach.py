@@ -9,7 +9,8 @@ finger joint values, inside the joint limits, such that
    normal, so the contact lies on the pad side of the fingertip;
 3. nothing collides (:mod:`executor.hand_collision`): palm and phalanges clear
    of the object and above the table z = 0 by 1 mm, fingertips not into the
-   object by more than 0.5 mm nor below the table, no two digits overlapping.
+   object by more than 0.5 mm nor below the table, no two digits overlapping
+   and no digit (beyond its base) overlapping the palm.
 
 Before any IK, a grasp whose thumb-to-finger (or finger-to-finger) target
 distance exceeds the hand's span is rejected with that reason, and so is one
