@@ -14,6 +14,7 @@ from functools import cached_property
 
 import numpy as np
 import trimesh
+from scipy.spatial import ConvexHull
 
 from fcgrasp.errors import InputError
 
@@ -129,6 +130,26 @@ class Polyhedron:
     def convex_hull(self) -> trimesh.Trimesh:
         """The convex hull of the vertices."""
         return self.mesh.convex_hull
+
+    @cached_property
+    def hull_facets(self) -> tuple[np.ndarray, np.ndarray]:
+        """The convex hull's triangles as (unit outward normals, areas), by Qhull."""
+        hull = ConvexHull(self.vertices)
+        corners = self.vertices[hull.simplices]
+        areas = 0.5 * np.linalg.norm(
+            np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1
+        )
+        return hull.equations[:, :3], areas
+
+    def silhouette_area(self, normal: np.ndarray) -> float:
+        """The area of the object's projection on a plane of unit ``normal`` (§3.3's U_ob).
+
+        Cauchy's projection formula: the shadow of a convex body is half the sum
+        of |n_f · u| A_f over its facets, and an object projects as its convex
+        hull does. Exact, and no 2-D hull per plane.
+        """
+        normals, areas = self.hull_facets
+        return 0.5 * float(areas @ np.abs(normals @ np.asarray(normal, dtype=float)))
 
     @property
     def torque_scale(self) -> float:

@@ -99,8 +99,8 @@ def measure(
         d4_p=d4 if d4 is not None else 0.0,
         area_p=convex.area(plane.p_region),
         area_f_s=convex.area(f_s),
-        area_u_ob_s=_hull_area(result.frame_s.project(polyhedron.vertices)),
-        area_u_ob_p=_hull_area(plane.frame.project(polyhedron.vertices)),
+        area_u_ob_s=polyhedron.silhouette_area(result.frame_s.normal),
+        area_u_ob_p=polyhedron.silhouette_area(plane.frame.normal),
         area_ov_s=_overlap_area(result.pieces_s[0], result.pieces_s[1], f_s),
         c_ua_in_p=convex.contains(plane.p_region, plane.c_ua, tol.length),
     )
@@ -113,11 +113,6 @@ def _centre_distances(region, centre, com, tol: Tolerances):
     d1 = float(np.linalg.norm(com - centre))
     d2 = convex.exit_distance(region, centre, com) if d1 > 0 else d1
     return d1, d2
-
-
-def _hull_area(points: np.ndarray) -> float:
-    """Area of the convex hull of 2-D points: U_ob^J."""
-    return convex.area(convex.hull(convex.from_array(points)))
 
 
 def _overlap_area(first, second, f_s: convex.Polygon) -> float:
