@@ -62,6 +62,7 @@ class Plan:
     source: str
     scale: float
     grasps: tuple[PlannedGrasp, ...]
+    support_faces: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -103,9 +104,15 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
         _planned_grasp(grasp_contacts(fields, grasp, f"grasps[{k}]"), k, fields)
         for k, grasp in enumerate(planned_grasps(document, fields))
     )
+    support = obj.get("support_faces", [])
+    if not isinstance(support, list):
+        raise fields.error("object.support_faces", "a list of face ids", support)
+    support_faces = tuple(
+        fields.integer(face, f"object.support_faces[{k}]") for k, face in enumerate(support)
+    )
     if base is not None and not Path(source).is_absolute() and not Path(source).exists():
         source = str(base / source)
-    return Plan(source, scale, grasps)
+    return Plan(source, scale, grasps, support_faces)
 
 
 def from_planner(planned: PlannerPlan, scale: float) -> Plan:
@@ -117,7 +124,7 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
         PlannedGrasp(k, np.array(grasp.points, dtype=float), grasp.normals)
         for k, grasp in enumerate(planned.grasps)
     )
-    return Plan(planned.polyhedron.source, scale, grasps)
+    return Plan(planned.polyhedron.source, scale, grasps, planned.polyhedron.support_faces)
 
 
 def _planned_grasp(contacts: PlannedContacts, index: int, fields: JsonFields) -> PlannedGrasp:
@@ -250,12 +257,29 @@ def assess(
 
 
 def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Scene]:
-    """The object's world pose and collision scene for a plan."""
+    """The object's world pose and collision scene for a plan.
+
+    Without ``pose_values`` the object rests on the plan's first support face
+    (:func:`fcgrasp.support.pose_on_face`): the planner kept the fingers off
+    that face because it lies on the table. A plan without support faces, or
+    whose support face is the mesh's own bottom, leaves the mesh as it stands.
+    """
     from fcgrasp.loading import load_polyhedron
+    from fcgrasp.support import pose_on_face
 
     polyhedron = load_polyhedron(plan.source, scale=plan.scale)
     vertices = np.asarray(polyhedron.vertices, dtype=float)
-    pose = object_pose(pose_values, float(vertices[:, 2].min()))
+    if pose_values is None and plan.support_faces:
+        face = plan.support_faces[0]
+        if not 0 <= face < len(polyhedron.faces):
+            raise InputError(
+                f"plan: support face {face} does not exist on {plan.source} "
+                f"(faces 0..{len(polyhedron.faces) - 1})"
+            )
+        resting = pose_on_face(polyhedron, face)
+        pose = pin.SE3(resting[:3, :3], resting[:3, 3])
+    else:
+        pose = object_pose(pose_values, float(vertices[:, 2].min()))
     world = vertices @ pose.rotation.T + pose.translation
     return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
 

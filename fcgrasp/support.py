@@ -74,6 +74,24 @@ def resting_pose(polyhedron: Polyhedron) -> np.ndarray:
     return transform
 
 
+def pose_on_face(polyhedron: Polyhedron, face_id: int) -> np.ndarray:
+    """A 4x4 transform resting the object on a face: its inward normal up, lowest point z = 0.
+
+    The shortest rotation that turns the face's inward normal to +z (none when
+    it is within :data:`TABLE_NORMAL_TOLERANCE` of +z already, so a mesh that
+    stands on that face keeps its frame); the same rotation as
+    :func:`resting_pose` for a resting facet.
+    """
+    normal = polyhedron.faces[face_id].normal
+    up = np.array([0.0, 0.0, 1.0])
+    flat = normal @ up > np.cos(TABLE_NORMAL_TOLERANCE)
+    rotation = np.eye(3) if flat else _rotation_taking(normal, up)
+    transform = np.eye(4)
+    transform[:3, :3] = rotation
+    transform[2, 3] = -float((polyhedron.vertices @ rotation.T)[:, 2].min())
+    return transform
+
+
 def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The shortest rotation taking unit vector ``a`` to unit vector ``b``."""
     a = a / np.linalg.norm(a)

@@ -1,7 +1,8 @@
 """``fcgrasp reach PLAN.json``: the first planned grasp the hand can reach, with its configuration.
 
 Reads the output of ``fcgrasp plan --json``, places the object in the world
-(``--object-pose``, default: on the table z = 0), tries the grasps in rank order
+(``--object-pose``, default: resting on the plan's support face, lowest point on
+the table z = 0), tries the grasps in rank order
 and reports the first reachable one: wrist pose, joint values, per-finger
 error and pad angle. Exit 0 when one is reachable, 1 when none is (each
 grasp's reason is listed), 2 on bad input.
@@ -31,7 +32,7 @@ def add_parser(subparsers) -> None:
         type=float,
         metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"),
         default=None,
-        help="object pose in the world (m, rad); default: lowest point on the table z = 0",
+        help="object pose in the world (m, rad); default: on the plan's support face at z = 0",
     )
     parser.add_argument("--json", action="store_true", help="print JSON (schema 1)")
     parser.set_defaults(run=run)

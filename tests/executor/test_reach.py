@@ -165,3 +165,51 @@ def test_object_pose_far_from_the_origin_is_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1
     assert "--object-pose: the position is 1e+300 m from the origin; at most 1000 m" in err
+
+
+def test_a_plan_made_on_a_side_face_is_reached_with_the_object_on_that_face(tmp_path, capsys):
+    # A run rests the prism on its side face 2 and plans with it as the support face.
+    # Reach placed the mesh as given (on its end, face 3): the palm went under the table
+    # for every grasp (exit 1). It now rests the object on the plan's support face.
+    from executor.cli.output import to_jsonable
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.planner import plan
+    from fcgrasp.report import plan_document as planner_document
+
+    prism = load_polyhedron(OBJECTS / "triangular_prism.ply").with_support_faces([2])
+    document = to_jsonable({"schema": 1, **planner_document(plan(prism, 0.5, top_k=3))})
+    assert document["object"]["support_faces"] == [2]
+    path = write_plan(tmp_path, "plan.json", document)
+    code, doc = _reach(capsys, path)
+    assert code == 0 and doc["reachable"] and doc["collisions"] == []
+    pose, _ = scene_for_plan(path)
+    assert pose.rotation @ prism.faces[2].normal == pytest.approx([0.0, 0.0, 1.0], abs=1e-12)
+
+
+def scene_for_plan(path):
+    from executor.reach import scene_for
+
+    return scene_for(parse_plan(json.loads(path.read_text())), None)
+
+
+@pytest.mark.parametrize(
+    ("support", "message"),
+    [
+        ("2", "object.support_faces must be a list of face ids"),
+        ([1.5], "object.support_faces[0] must be an integer"),
+    ],
+)
+def test_malformed_support_faces_are_refused(tmp_path, capsys, support, message):
+    document = plan_document(OBJECTS / "box.obj", GRASPS["box.obj"])
+    document["object"]["support_faces"] = support
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and message in err
+
+
+def test_a_support_face_the_mesh_does_not_have_is_refused(tmp_path, capsys):
+    document = plan_document(OBJECTS / "box.obj", GRASPS["box.obj"])
+    document["object"]["support_faces"] = [99]
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "support face 99 does not exist" in err

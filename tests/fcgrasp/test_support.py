@@ -212,3 +212,21 @@ def test_resting_pose_is_deterministic():
     np.testing.assert_array_equal(
         stable_resting_rotation(from_mesh(tetrahedron, rotation)), first[:3, :3]
     )
+
+
+def test_pose_on_face_turns_the_face_down_and_rests_it_on_the_table():
+    # The triangular prism stands on its end (face 3, z = 0); face 2 is a side whose
+    # inward normal (0.866, -0.5, 0) must become +z, the side then lying in z = 0.
+    from fcgrasp.support import pose_on_face
+
+    prism = load_polyhedron(OBJECTS / "triangular_prism.ply")
+    pose = pose_on_face(prism, 2)
+    rotation = pose[:3, :3]
+    assert rotation @ prism.faces[2].normal == pytest.approx([0.0, 0.0, 1.0], abs=1e-12)
+    assert np.linalg.det(rotation) == pytest.approx(1.0)
+    on_table = prism.faces[2].vertices @ rotation.T + pose[:3, 3]
+    assert on_table[:, 2] == pytest.approx(0.0, abs=1e-12)
+    world = prism.vertices @ rotation.T + pose[:3, 3]
+    assert world[:, 2].min() == pytest.approx(0.0, abs=1e-12)
+    # The face it stands on as given keeps the mesh's frame exactly.
+    assert np.array_equal(pose_on_face(prism, 3)[:3, :3], np.eye(3))
