@@ -53,6 +53,14 @@ class PlannedGrasp:
     index: int
     points: np.ndarray
     normals: np.ndarray
+    fingers_swapped: bool = False
+
+    def with_fingers_swapped(self) -> PlannedGrasp:
+        """The same contacts with fingers 1 and 2 exchanged: the palm on the other side."""
+        order = [1, 0, 2]
+        return PlannedGrasp(
+            self.index, self.points[order], self.normals[order], not self.fingers_swapped
+        )
 
 
 @dataclass(frozen=True)
@@ -72,6 +80,7 @@ class Report:
     grasp_index: int
     reachable: bool
     reason: str | None
+    fingers_swapped: bool = False
     q: np.ndarray | None = None
     targets: Targets | None = None
     tips: np.ndarray | None = None
@@ -225,6 +234,7 @@ def assess(
             False,
             f"wider than the hand's span: fingertip targets {widest * 1e3:.0f} mm apart "
             f"> {span * 1e3:.0f} mm",
+            grasp.fingers_swapped,
             targets=targets,
         )
     top = max(palm_top(hand, wrist) for wrist in start_poses(hand, targets, options.starts))
@@ -234,6 +244,7 @@ def assess(
             False,
             "palm under the table: fingers 1 and 2 in this order put the palm on the table's "
             f"side of the contacts (every IK start has it {-top * 1e3:.0f} mm or more below)",
+            grasp.fingers_swapped,
             targets=targets,
         )
     result = solve_grasp_ik(hand, targets, scene, options)
@@ -243,6 +254,7 @@ def assess(
         grasp.index,
         reachable,
         None if reachable else _reason(result, options),
+        grasp.fingers_swapped,
         q=best.q,
         targets=targets,
         tips=fingertips(hand, best.q).centres,
@@ -284,16 +296,26 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
     return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
 
 
+def candidates(plan: Plan) -> list[PlannedGrasp]:
+    """The grasps to try: all in rank order, then each again with fingers 1 and 2 swapped.
+
+    The planner's finger order decides the side of the contacts the palm is on
+    (docs/hand.md); the swapped order is the same contacts with the palm on
+    the other side, tried only when no grasp is reachable as planned.
+    """
+    return [*plan.grasps, *(grasp.with_fingers_swapped() for grasp in plan.grasps)]
+
+
 def reach_plan(
     hand: Hand,
     plan: Plan,
     pose_values: list[float] | None = None,
     options: IKOptions | None = None,
 ) -> tuple[Report | None, list[Report]]:
-    """Try the grasps in rank order; the first reachable one (or None) and every report."""
+    """Try the :func:`candidates` in order; the first reachable one (or None) and every report."""
     pose, scene = scene_for(plan, pose_values)
     tried = []
-    for grasp in plan.grasps:
+    for grasp in candidates(plan):
         report = assess(hand, grasp, pose, scene, options)
         tried.append(report)
         if report.reachable:

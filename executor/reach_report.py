@@ -24,6 +24,7 @@ def document(hand, chosen, tried) -> dict:
     out = {
         "reachable": chosen is not None,
         "grasp_index": None,
+        "fingers_swapped": None,
         "reason": None,
         "wrist_pose": None,
         "joints": {},
@@ -32,6 +33,7 @@ def document(hand, chosen, tried) -> dict:
         "tried": [
             {
                 "grasp_index": r.grasp_index,
+                "fingers_swapped": r.fingers_swapped,
                 "reachable": r.reachable,
                 "reason": r.reason,
                 "report": _summary(r),
@@ -40,14 +42,18 @@ def document(hand, chosen, tried) -> dict:
         ],
     }
     if chosen is None:
+        grasps = len({r.grasp_index for r in tried})
         out["reason"] = (
-            "no grasp in the plan" if not tried else f"none of the {len(tried)} grasps is reachable"
+            "no grasp in the plan"
+            if not tried
+            else f"none of the {grasps} grasps is reachable, in either finger order"
         )
         return out
     wrist = hand.wrist_pose(chosen.q)
     xyzquat = [float(v) for v in hand.configuration(wrist)[:7]]
     out.update(
         grasp_index=chosen.grasp_index,
+        fingers_swapped=chosen.fingers_swapped,
         wrist_pose={"xyz": xyzquat[:3], "quat_xyzw": xyzquat[3:]},
         joints=hand.joint_values(chosen.q),
         fingers=[

@@ -66,39 +66,35 @@ def _pose_values(pose: np.ndarray) -> list[float]:
     return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
 
 
-def reach_with_swaps(hand, plan, pose_values, settings=None):
-    """Grasps in rank order; when none is reachable, each again with fingers 1 and 2 swapped.
+def reach_and_approach(hand, plan, pose_values, settings=None):
+    """The first reachable grasp of :func:`executor.reach.candidates` that can be approached.
 
     With ``settings`` (SimSettings) a reachable grasp must also be approachable:
     every finger can open at least ``settings.approach_gap`` out of its contact
     along a collision-free path (executor/approach.py); one that cannot is
-    reported unreachable with that reason and the next grasp is tried.
-    Returns (chosen report or None, every report, the grasp used, swapped?, the
-    chosen grasp's approach or None).
+    reported unreachable with that reason and the next candidate is tried.
+    Returns (chosen report or None, every report, the grasp used (fingers
+    possibly swapped), the chosen grasp's approach or None).
     """
     from executor.approach import retract
-    from executor.reach import PlannedGrasp, assess, scene_for
+    from executor.reach import assess, candidates, scene_for
 
     pose, scene = scene_for(plan, pose_values)
     tried = []
-    for swapped in (False, True):
-        for grasp in plan.grasps:
-            if swapped:
-                order = [1, 0, 2]
-                grasp = PlannedGrasp(grasp.index, grasp.points[order], grasp.normals[order])
-            report = assess(hand, grasp, pose, scene)
-            approach = None
-            if report.reachable and settings is not None:
-                approach = retract(
-                    hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
-                    settings.approach_gap, scene,
-                )  # fmt: skip
-                if not approach.ok:
-                    report = replace(report, reachable=False, reason=approach.reason)
-            tried.append((report, swapped))
-            if report.reachable:
-                return report, tried, grasp, swapped, approach
-    return None, tried, None, False, None
+    for grasp in candidates(plan):
+        report = assess(hand, grasp, pose, scene)
+        approach = None
+        if report.reachable and settings is not None:
+            approach = retract(
+                hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
+                settings.approach_gap, scene,
+            )  # fmt: skip
+            if not approach.ok:
+                report = replace(report, reachable=False, reason=approach.reason)
+        tried.append(report)
+        if report.reachable:
+            return report, tried, grasp, approach
+    return None, tried, None, None
 
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
@@ -146,23 +142,22 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
 
     t = time.perf_counter()
     hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
-    chosen, tried, grasp, swapped, approach = reach_with_swaps(
+    chosen, tried, grasp, approach = reach_and_approach(
         hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
     )
-    reach_doc = reach_document(hand, chosen, [r for r, _ in tried])
-    reach_doc["fingers_swapped"] = swapped
-    reach_doc["tried_swapped"] = [s for _, s in tried]
+    reach_doc = reach_document(hand, chosen, tried)
     reach_doc["approach"] = None if approach is None else approach.as_dict()
     _write(out / "reach.json", reach_doc)
     timing["reach"] = time.perf_counter() - t
     if chosen is None:
         reasons = "; ".join(
-            f"grasp {r.grasp_index}{' swapped' if s else ''}: {r.reason}" for r, s in tried
+            f"grasp {r.grasp_index}{' swapped' if r.fingers_swapped else ''}: {r.reason}"
+            for r in tried
         )
         return finish(f"unreachable: {reasons}", "reach")
     result["grasp"] = {
         "index": grasp.index,
-        "fingers_swapped": swapped,
+        "fingers_swapped": grasp.fingers_swapped,
         "faces": plan_doc["grasps"][grasp.index]["faces"],
         "contacts": [
             {"finger": i + 1, "point": grasp.points[i], "normal": grasp.normals[i]}

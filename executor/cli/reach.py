@@ -1,11 +1,11 @@
 """``fcgrasp reach PLAN.json``: the first planned grasp the hand can reach, with its configuration.
 
 Reads the output of ``fcgrasp plan --json``, places the object in the world
-(``--object-pose``, default: resting on the plan's support face, lowest point on
-the table z = 0), tries the grasps in rank order
-and reports the first reachable one: wrist pose, joint values, per-finger
-error and pad angle. Exit 0 when one is reachable, 1 when none is (each
-grasp's reason is listed), 2 on bad input.
+(``--object-pose``, default: resting on the plan's support face, lowest point
+on the table z = 0), tries the grasps in rank order (then each with fingers 1
+and 2 swapped) and reports the first reachable one: wrist pose, joint values,
+per-finger error and pad angle. Exit 0 when one is reachable, 1 when none is
+(each attempt's reason is listed), 2 on bad input.
 """
 
 from __future__ import annotations
@@ -54,6 +54,7 @@ def run(args: argparse.Namespace) -> int:
         rows = [
             [
                 r.grasp_index,
+                "yes" if r.fingers_swapped else "no",
                 "yes" if r.reachable else "no",
                 r.iterations,
                 f"{r.seconds * 1e3:.1f}",
@@ -61,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
             ]
             for r in tried
         ]
-        print(format_table(["grasp", "reachable", "iterations", "ms", "reason"], rows))
+        print(format_table(["grasp", "swapped", "reachable", "iterations", "ms", "reason"], rows))
         if chosen is not None:
             doc = document(hand, chosen, tried)
             print(

@@ -213,3 +213,23 @@ def test_a_support_face_the_mesh_does_not_have_is_refused(tmp_path, capsys):
     code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and "support face 99 does not exist" in err
+
+
+def test_a_grasp_reachable_only_with_fingers_1_and_2_swapped_is_found(tmp_path, capsys):
+    # The box's grasp with fingers 1 and 2 exchanged puts the palm under the table; reach
+    # said "unreachable" (exit 1) where fcgrasp run swapped them back and held the box.
+    points, normals = GRASPS["box.obj"][0]
+    mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
+    document = plan_document(OBJECTS / "box.obj", [mirrored])
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 0 and doc["grasp_index"] == 0 and doc["fingers_swapped"] is True
+    assert [(t["fingers_swapped"], t["reachable"]) for t in doc["tried"]] == [
+        (False, False),
+        (True, True),
+    ]
+    assert doc["tried"][0]["reason"].startswith("palm under the table")
+    # Swapped back, the fingers aim at the original grasp's targets, finger by finger.
+    original = plan_document(OBJECTS / "box.obj", [GRASPS["box.obj"][0]])
+    _, as_planned = _reach(capsys, write_plan(tmp_path, "original.json", original))
+    for swapped, planned in zip(doc["fingers"], as_planned["fingers"], strict=True):
+        assert swapped["target"] == pytest.approx(planned["target"], abs=1e-12)

@@ -135,7 +135,7 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     """Fingers that cannot open 15 cm out of their contacts: the reach stage says so."""
     from executor.hand import default_hand
     from executor.reach import from_planner
-    from executor.run import reach_with_swaps, support_faces_at
+    from executor.run import reach_and_approach, support_faces_at
     from executor.sim_types import SimSettings
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
@@ -144,10 +144,14 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, np.eye(4)))
     settings = SimSettings(open_distance=0.15, approach_gap=0.15)
     planned = from_planner(plan(polyhedron, 0.5), scale=1.0)
-    chosen, tried, *_ = reach_with_swaps(default_hand(), planned, None, settings)
+    chosen, tried, *_ = reach_and_approach(default_hand(), planned, None, settings)
     assert chosen is None
-    first, swapped = tried[0]
-    assert not swapped and first.reason.startswith("no clear approach: finger 1 retracts only")
+    first = tried[0]
+    assert not first.fingers_swapped
+    assert first.reason.startswith("no clear approach: finger 1 retracts only")
+    assert [r.fingers_swapped for r in tried] == [False] * (len(tried) // 2) + [True] * (
+        len(tried) // 2
+    )
 
 
 def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
