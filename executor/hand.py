@@ -15,11 +15,6 @@ phalanx). Fingers are 1 and 2, the thumb is 3 (DESIGN.md).
 from __future__ import annotations
 
 import json
-import os
-import sys
-import tempfile
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -28,6 +23,7 @@ from xml.etree import ElementTree
 import numpy as np
 import pinocchio as pin
 
+from executor.native_output import captured_stderr, write_stderr
 from fcgrasp.errors import InputError
 
 HAND_DIR = Path(__file__).resolve().parent.parent / "hand_model" / "urdf"
@@ -138,16 +134,17 @@ def load_hand(urdf_path: str | Path = URDF_PATH, poses_path: str | Path = POSES_
     """Build the hand from its URDF (free-flyer root) and the poses file beside it."""
     urdf_path = Path(urdf_path)
     _check_urdf_file(urdf_path)
-    with _native_stderr() as printed:
+    error = None
+    with captured_stderr() as printed:
         try:
             model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
             collision_model = pin.buildGeomFromUrdf(model, str(urdf_path), pin.COLLISION)
-        except (ValueError, RuntimeError):  # Pinocchio's errors for a file it cannot parse
-            model = None
-    if model is None:
-        raise InputError(f"{urdf_path}: not a valid URDF hand model ({_urdf_error(printed)})")
-    if printed:  # a model that loads keeps its parser's warnings visible
-        sys.stderr.write("\n".join(printed) + "\n")
+        except (ValueError, RuntimeError) as raised:  # Pinocchio's errors for a bad file
+            error = raised
+    if error is not None:
+        reason = _urdf_error(printed, error)
+        raise InputError(f"{urdf_path}: not a valid URDF hand model ({reason})")
+    write_stderr(printed)  # a model that loads keeps its parser's warnings visible
     ids = []
     for name in TIP_FRAMES:
         if not model.existFrame(name):
@@ -173,34 +170,16 @@ def _check_urdf_file(path: Path) -> None:
         raise InputError(f"{path}: not a URDF file (root element <{root.tag}>, not <robot>)")
 
 
-@contextmanager
-def _native_stderr() -> Iterator[list[str]]:
-    """Collect the lines C++ libraries write to file descriptor 2 inside the block.
-
-    urdfdom reports a bad URDF on the process's stderr, past Python's
-    ``sys.stderr``; the CLI's rule is one line per error, so its words are
-    caught here and put into that line. The list is filled when the block ends.
-    """
-    printed: list[str] = []
-    sys.stderr.flush()
-    saved = os.dup(2)
-    with tempfile.TemporaryFile() as sink:
-        os.dup2(sink.fileno(), 2)
-        try:
-            yield printed
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            sink.seek(0)
-            printed.extend(sink.read().decode(errors="replace").splitlines())
-
-
-def _urdf_error(printed: list[str]) -> str:
-    """urdfdom's first error message (without its source location), or a generic reason."""
+def _urdf_error(printed: list[str], error: Exception) -> str:
+    """urdfdom's first error line (without its source location), else Pinocchio's message."""
     for line in printed:
         if line.startswith("Error:"):
             return line.removeprefix("Error:").strip()
-    return "the URDF parser refused it"
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    detail = next((line for line in lines if line.startswith("message:")), None)
+    if detail is not None:
+        return detail.removeprefix("message:").strip()
+    return lines[0] if lines else type(error).__name__
 
 
 @lru_cache(maxsize=1)

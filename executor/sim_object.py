@@ -29,16 +29,15 @@ contact pair still has a margin for Bullet's GJK.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import os
-import sys
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import trimesh
+
+from executor.native_output import redirected_output
 
 WOOD_DENSITY = 700.0
 """kg/m³, the default density of a scenario's object."""
@@ -73,25 +72,6 @@ def mass_properties(mesh: trimesh.Trimesh, mass: float) -> MassProperties:
     if np.linalg.det(axes) < 0:
         axes[:, 2] *= -1.0
     return MassProperties(float(mass), np.asarray(mesh.center_mass, float), axes, moments)
-
-
-@contextlib.contextmanager
-def redirected_output(path: Path) -> Iterator[None]:
-    """Send the process's fd 1 and 2 (C-level prints included) to ``path`` for a while."""
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(Exception):
-            stream.flush()
-    saved = [os.dup(1), os.dup(2)]
-    with open(path, "ab") as sink:
-        os.dup2(sink.fileno(), 1)
-        os.dup2(sink.fileno(), 2)
-        try:
-            yield
-        finally:
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            for fd in saved:
-                os.close(fd)
 
 
 def _is_convex(mesh: trimesh.Trimesh) -> bool:

@@ -33,9 +33,10 @@ import pinocchio as pin
 from executor.approach import Approach, retract
 from executor.hand import Hand
 from executor.hand_collision import Scene
+from executor.native_output import redirected_output
 from executor.sim_hand import HandBody, load_hand_body
 from executor.sim_log import StepLog, render_picture, start_state_logs, stop_state_logs
-from executor.sim_object import create_object_body, pose_from_pybullet, push, redirected_output
+from executor.sim_object import create_object_body, pose_from_pybullet, push
 from executor.sim_types import GraspToExecute, SimResult, SimSettings
 from executor.sim_verdict import PEAK_EVERY, Peaks, relative, tips_in_object, verdict
 from executor.torques import hand_torques

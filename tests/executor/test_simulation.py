@@ -93,7 +93,8 @@ def test_without_the_squeeze_the_box_stays_on_the_table(box_grasp):
 @pytest.fixture()
 def free_body():
     """A free-floating 3 x 2 x 1 box (no gravity, no damping) at a tilted pose away from 0."""
-    from executor.sim_object import create_object_body, redirected_output
+    from executor.native_output import redirected_output
+    from executor.sim_object import create_object_body
 
     with redirected_output(Path("/dev/null")):
         import pybullet as p
@@ -175,7 +176,8 @@ def test_concave_objects_are_cut_into_exact_convex_pieces(mesh, pieces):
 
 def test_pybullet_sees_the_l_extrusions_notch(tmp_path):
     """Distances from PyBullet equal the true ones: exact pieces (V-HACD: not), margin 0."""
-    from executor.sim_object import create_object_body, redirected_output
+    from executor.native_output import redirected_output
+    from executor.sim_object import create_object_body
 
     with redirected_output(Path("/dev/null")):
         import pybullet as p
@@ -216,9 +218,10 @@ def test_pybullet_sees_the_hand_as_the_reach_stage_does(tmp_path):
     from executor.hand import default_hand
     from executor.hand_collision import body_name, object_distances
     from executor.kinematics import update
+    from executor.native_output import redirected_output
     from executor.reach import parse_plan, reach_plan, scene_for
     from executor.sim_hand import load_hand_body
-    from executor.sim_object import create_object_body, redirected_output
+    from executor.sim_object import create_object_body
 
     with redirected_output(Path("/dev/null")):
         import pybullet as p
