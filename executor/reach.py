@@ -271,29 +271,56 @@ def assess(
 def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Scene]:
     """The object's world pose and collision scene for a plan.
 
-    Without ``pose_values`` the object rests on the plan's first support face
-    (:func:`fcgrasp.support.pose_on_face`): the planner kept the fingers off
-    that face because it lies on the table. A plan without support faces, or
-    whose support face is the mesh's own bottom, leaves the mesh as it stands.
+    Without ``pose_values`` the object rests on the plan's support faces
+    (:func:`resting_on_support`). Every support face id is checked against the
+    mesh, whatever the pose.
     """
     from fcgrasp.loading import load_polyhedron
-    from fcgrasp.support import pose_on_face
 
     polyhedron = load_polyhedron(plan.source, scale=plan.scale)
-    vertices = np.asarray(polyhedron.vertices, dtype=float)
-    if pose_values is None and plan.support_faces:
-        face = plan.support_faces[0]
+    for face in plan.support_faces:
         if not 0 <= face < len(polyhedron.faces):
             raise InputError(
                 f"plan: support face {face} does not exist on {plan.source} "
                 f"(faces 0..{len(polyhedron.faces) - 1})"
             )
-        resting = pose_on_face(polyhedron, face)
-        pose = pin.SE3(resting[:3, :3], resting[:3, 3])
+    vertices = np.asarray(polyhedron.vertices, dtype=float)
+    if pose_values is None:
+        pose = resting_on_support(polyhedron, plan.support_faces)
     else:
         pose = object_pose(pose_values, float(vertices[:, 2].min()))
     world = vertices @ pose.rotation.T + pose.translation
     return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
+
+
+def resting_on_support(polyhedron, support_faces: tuple[int, ...]) -> pin.SE3:
+    """The pose the plan was made for: the object resting on its support faces at z = 0.
+
+    The planner kept the fingers off those faces because they lie on the
+    table. When there are none, or one of them is the mesh's own bottom, the
+    mesh stays as it stands; otherwise it is turned onto the first
+    (:func:`fcgrasp.support.pose_on_face`), which must bring every support face
+    down to z = 0. That is the pose of a run up to a turn about z and a shift
+    along the table, which leave reachability unchanged (the wrist is free).
+    """
+    from fcgrasp.support import pose_on_face, table_support_faces
+
+    vertices = np.asarray(polyhedron.vertices, dtype=float)
+    standing = table_support_faces(polyhedron.faces, vertices)
+    if not support_faces or set(support_faces) & set(standing):
+        return object_pose(None, float(vertices[:, 2].min()))
+    transform = pose_on_face(polyhedron, support_faces[0])
+    pose = pin.SE3(transform[:3, :3], transform[:3, 3])
+    tolerance = 1e-6 * float(np.ptp(vertices, axis=0).max())
+    for face in support_faces:
+        heights = (polyhedron.faces[face].vertices @ pose.rotation.T)[:, 2] + pose.translation[2]
+        if np.abs(heights).max() > tolerance:
+            raise InputError(
+                f"plan: the object cannot rest on its support faces {list(support_faces)}: "
+                f"face {face} stays {heights.max() * 1e3:.1f} mm above the table (not on the "
+                "convex hull, or not coplanar with the others); give --object-pose"
+            )
+    return pose
 
 
 def candidates(plan: Plan) -> list[PlannedGrasp]:

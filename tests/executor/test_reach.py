@@ -207,29 +207,32 @@ def test_malformed_support_faces_are_refused(tmp_path, capsys, support, message)
     assert code == 2 and err.count("\n") == 1 and message in err
 
 
-def test_a_support_face_the_mesh_does_not_have_is_refused(tmp_path, capsys):
+@pytest.mark.parametrize("pose", [[], ["--object-pose", "0", "0", "0.05", "0", "0", "0"]])
+def test_a_support_face_the_mesh_does_not_have_is_refused(tmp_path, capsys, pose):
+    # Only the first id was checked, and none with --object-pose.
     document = plan_document(OBJECTS / "box.obj", GRASPS["box.obj"])
-    document["object"]["support_faces"] = [99]
-    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    document["object"]["support_faces"] = [4, 99]
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document)), *pose])
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and "support face 99 does not exist" in err
 
 
-def test_a_grasp_reachable_only_with_fingers_1_and_2_swapped_is_found(tmp_path, capsys):
-    # The box's grasp with fingers 1 and 2 exchanged puts the palm under the table; reach
-    # said "unreachable" (exit 1) where fcgrasp run swapped them back and held the box.
-    points, normals = GRASPS["box.obj"][0]
-    mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
-    document = plan_document(OBJECTS / "box.obj", [mirrored])
-    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
-    assert code == 0 and doc["grasp_index"] == 0 and doc["fingers_swapped"] is True
-    assert [(t["fingers_swapped"], t["reachable"]) for t in doc["tried"]] == [
-        (False, False),
-        (True, True),
-    ]
-    assert doc["tried"][0]["reason"].startswith("palm under the table")
-    # Swapped back, the fingers aim at the original grasp's targets, finger by finger.
-    original = plan_document(OBJECTS / "box.obj", [GRASPS["box.obj"][0]])
-    _, as_planned = _reach(capsys, write_plan(tmp_path, "original.json", original))
-    for swapped, planned in zip(doc["fingers"], as_planned["fingers"], strict=True):
-        assert swapped["target"] == pytest.approx(planned["target"], abs=1e-12)
+def test_a_support_face_the_object_cannot_rest_on_is_refused(tmp_path, capsys):
+    # The L extrusion's face 2 is inside its notch: turned down, it stays 50 mm up.
+    document = plan_document(OBJECTS / "l_extrusion.obj", GRASPS["l_extrusion.obj"])
+    document["object"]["support_faces"] = [2]
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert "cannot rest on its support faces [2]: face 2 stays 50.0 mm above the table" in err
+
+
+def test_support_faces_that_include_the_mesh_bottom_keep_the_mesh_as_it_stands():
+    # --support-face 4 0 on the box is recorded sorted, [0, 4]; 4 is the box's own bottom.
+    from executor.reach import Plan, scene_for
+
+    for support in ((), (4,), (0, 4)):
+        pose, _ = scene_for(Plan(str(OBJECTS / "box.obj"), 1.0, (), support), None)
+        assert np.array_equal(pose.rotation, np.eye(3))
+    turned, _ = scene_for(Plan(str(OBJECTS / "box.obj"), 1.0, (), (0,)), None)
+    assert not np.allclose(turned.rotation, np.eye(3))

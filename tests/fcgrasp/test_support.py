@@ -230,3 +230,16 @@ def test_pose_on_face_turns_the_face_down_and_rests_it_on_the_table():
     assert world[:, 2].min() == pytest.approx(0.0, abs=1e-12)
     # The face it stands on as given keeps the mesh's frame exactly.
     assert np.array_equal(pose_on_face(prism, 3)[:3, :3], np.eye(3))
+
+
+def test_pose_on_a_face_looking_down_turns_the_object_over():
+    # The cube's top face has inward normal -z: the half turn, then the top on z = 0.
+    from fcgrasp.support import pose_on_face
+
+    cube = load_polyhedron(OBJECTS / "cube.stl")
+    top = next(face.id for face in cube.faces if face.normal[2] < -0.99)
+    pose = pose_on_face(cube, top)
+    assert pose[:3, :3] @ cube.faces[top].normal == pytest.approx([0.0, 0.0, 1.0], abs=1e-12)
+    assert np.linalg.det(pose[:3, :3]) == pytest.approx(1.0)
+    on_table = cube.faces[top].vertices @ pose[:3, :3].T + pose[:3, 3]
+    assert on_table[:, 2] == pytest.approx(0.0, abs=1e-12)
