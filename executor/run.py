@@ -113,6 +113,14 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     from fcgrasp.planner import plan
     from fcgrasp.report import plan_document
 
+    started = time.perf_counter()
+    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale)
+    pose = object_pose(scenario, polyhedron)
+    polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, pose))
+    mass = scenario.mass
+    if mass is None:  # checked before the output exists, as the scenario's own mass is
+        volume = polyhedron.mesh.volume
+        mass = check_mass(volume * WOOD_DENSITY, f"the default mass ({volume:.4g} m^3 of wood)")
     out = make_output_dir(out, "output directory")
     timing: dict[str, float] = {}
     result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
@@ -122,14 +130,6 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         _write(out / "result.json", result)
         return RunOutcome(EXIT_HELD if held else EXIT_NEGATIVE, held, reason, result)
 
-    started = time.perf_counter()
-    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale)
-    pose = object_pose(scenario, polyhedron)
-    polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, pose))
-    mass = scenario.mass
-    if mass is None:  # checked before any file is written, as the scenario's own mass is
-        volume = polyhedron.mesh.volume
-        mass = check_mass(volume * WOOD_DENSITY, f"the default mass ({volume:.4g} m^3 of wood)")
     planned = plan(
         polyhedron, scenario.mu, top_k=scenario.top_k, security_distance=scenario.security_distance
     )
@@ -146,6 +146,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
     )
     reach_doc = reach_document(hand, chosen, tried)
+    reach_doc["tried_swapped"] = [r.fingers_swapped for r in tried]  # schema 1 readers
     reach_doc["approach"] = None if approach is None else approach.as_dict()
     _write(out / "reach.json", reach_doc)
     timing["reach"] = time.perf_counter() - t

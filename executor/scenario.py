@@ -158,6 +158,7 @@ def _mu(value: float) -> float:
 
 
 def _mass(value: float) -> float:
+    """The scenario's mass: positive, and a weight the force QP can take."""
     return check_mass(_positive("object.mass", value), "scenario key 'object.mass'")
 
 

@@ -79,6 +79,8 @@ def test_box_stage_files_have_the_cli_formats(box_run):
     plan = json.loads((out / "plan.json").read_text())
     assert reach["schema"] == forces["schema"] == plan["schema"] == 1
     assert reach["reachable"] and reach["grasp_index"] is not None
+    assert reach["fingers_swapped"] is False
+    assert reach["tried_swapped"] == [t["fingers_swapped"] for t in reach["tried"]]
     assert forces["status"] == "optimal" and len(forces["fingers"]) == 3
     assert plan["grasps"] and plan["mu"] == 0.5
 
@@ -93,7 +95,7 @@ def test_too_heavy_scenario_is_infeasible_with_the_reason(tmp_path, capsys):
     assert "too low" in result["reason"]
 
 
-def test_a_default_mass_too_heavy_for_the_qp_stops_before_any_file(tmp_path, capsys):
+def test_a_default_mass_too_heavy_for_the_qp_stops_before_the_output_exists(tmp_path, capsys):
     # The 5 cm cube scaled x200 is 1000 m^3: 7e5 kg of wood, 6.9e6 N > the QP's 1e6 N.
     scenario = _short(tmp_path, "cube.stl", extra="scale = 200\n")
     out = tmp_path / "out"
@@ -102,7 +104,7 @@ def test_a_default_mass_too_heavy_for_the_qp_stops_before_any_file(tmp_path, cap
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1
     assert "the default mass (1000 m^3 of wood): 700000 kg weighs 6.867e+06 N" in err
-    assert not (out / "plan.json").exists()
+    assert not out.exists()
 
 
 def test_tetrahedron_is_held_by_its_fingertips_alone(tmp_path):
