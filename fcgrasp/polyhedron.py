@@ -14,9 +14,9 @@ from functools import cached_property
 
 import numpy as np
 import trimesh
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
-from fcgrasp.errors import InputError
+from fcgrasp.errors import InputError, MeshError
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,7 +134,11 @@ class Polyhedron:
     @cached_property
     def hull_facets(self) -> tuple[np.ndarray, np.ndarray]:
         """The convex hull's triangles as (unit outward normals, areas), by Qhull."""
-        hull = ConvexHull(self.vertices)
+        try:
+            hull = ConvexHull(self.vertices)
+        except QhullError as error:  # coplanar vertices: the loader refuses such a mesh
+            reason = str(error).strip().splitlines()[0]
+            raise MeshError(f"{self.source}: no convex hull ({reason})") from None
         corners = self.vertices[hull.simplices]
         areas = 0.5 * np.linalg.norm(
             np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1

@@ -58,3 +58,14 @@ def test_a_concave_object_projects_as_its_hull(direction):
     normal = np.asarray(direction) / np.linalg.norm(direction)
     expected = _hull_area_2d(polyhedron, normal)
     assert polyhedron.silhouette_area(normal) == pytest.approx(expected, rel=1e-9)
+
+
+def test_flat_vertices_have_no_hull_and_say_so():
+    import dataclasses
+
+    from fcgrasp.errors import MeshError
+
+    cube = _cube(2.0)
+    flat = dataclasses.replace(cube, vertices=cube.vertices * [1.0, 1.0, 0.0])
+    with pytest.raises(MeshError, match="no convex hull"):
+        flat.silhouette_area(np.array([0.0, 0.0, 1.0]))
