@@ -57,8 +57,8 @@ from fcgrasp.frames import face_polygon, face_rings
 from fcgrasp.loading import load_polyhedron
 from fcgrasp.planner import DEFAULT_SECURITY_DISTANCE, plan, rank
 from fcgrasp.polyhedron import Polyhedron
-from fcgrasp.position import Tolerances
 from fcgrasp.selection import object_size, select_face_sets
+from fcgrasp.tolerances import Tolerances
 
 OBJECTS = Path(__file__).resolve().parents[1] / "scenarios" / "objects"
 PAPER_EXAMPLE = OBJECTS / "paper_example.obj"

@@ -24,7 +24,7 @@ import numpy as np
 
 from fcgrasp import convex
 from fcgrasp.grasp_plane import GraspPlane, GraspPlaneError
-from fcgrasp.position import Tolerances
+from fcgrasp.tolerances import Tolerances
 
 
 @dataclass(frozen=True, eq=False)

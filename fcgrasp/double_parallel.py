@@ -25,7 +25,8 @@ from shapely.geometry import LineString
 from fcgrasp import convex, planar
 from fcgrasp.frames import frame_from_x, project_pieces
 from fcgrasp.polyhedron import Face
-from fcgrasp.position import Y_AXIS, Tolerances, Verdict, hull_in_band, projections
+from fcgrasp.position import Y_AXIS, Verdict, hull_in_band, projections
+from fcgrasp.tolerances import Tolerances
 
 
 def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):

@@ -33,8 +33,8 @@ import numpy as np
 from fcgrasp import convex, planar
 from fcgrasp.frames import FaceMap, PlaneFrame, face_rings
 from fcgrasp.polyhedron import Polyhedron
-from fcgrasp.position import Tolerances
 from fcgrasp.selection import FaceSet
+from fcgrasp.tolerances import Tolerances
 
 ORTHOGONAL_TO_A3 = "orthogonal to A3"
 PARALLEL_TO_TIP_PLANE = "parallel to the tip plane"

@@ -11,14 +11,10 @@ containment in their steps 3-4 (:mod:`fcgrasp.double_parallel`).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from fcgrasp import convex, planar
 from fcgrasp.frames import PlaneFrame, project_face, project_pieces, thumb_plane
 from fcgrasp.polyhedron import Face
-
-if TYPE_CHECKING:
-    from fcgrasp.position import Tolerances
+from fcgrasp.tolerances import Tolerances
 
 
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:

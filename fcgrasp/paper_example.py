@@ -123,11 +123,11 @@ def table_1_of(
     half-space), then the nested-projection exclusion of §3.1
     (:func:`fcgrasp.nesting.fingers_nested`) for non-parallel and simple sets.
     """
-    from fcgrasp import position
     from fcgrasp.loading import polyhedron_from_arrays
     from fcgrasp.nesting import fingers_nested
     from fcgrasp.orientation import TYPE_NAMES, in_front_matrix, select_by_orientation
     from fcgrasp.selection import HALF_SPACE_TOLERANCE, object_size
+    from fcgrasp.tolerances import Tolerances
 
     poly = polyhedron_from_arrays(mesh.vertices, mesh.faces)
     faces = poly.contactable_faces
@@ -135,7 +135,7 @@ def table_1_of(
     selection = select_by_orientation(
         faces, mu, in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
     )
-    tolerances = position.Tolerances.for_size(size)
+    tolerances = Tolerances.for_size(size)
     result = {}
     for f1, f2, thumb, kind in zip(
         selection.finger1, selection.finger2, selection.thumb, selection.kind, strict=True

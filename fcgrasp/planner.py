@@ -20,9 +20,9 @@ from fcgrasp.errors import InputError
 from fcgrasp.grasp_plane import GraspPlane, GraspPlaneError, build_grasp_plane
 from fcgrasp.limits import check_cone_edges
 from fcgrasp.polyhedron import Polyhedron
-from fcgrasp.position import Tolerances
 from fcgrasp.quality import Quality, measure, quality_from_measures
 from fcgrasp.selection import FaceSet, object_size, select_face_sets
+from fcgrasp.tolerances import Tolerances
 
 DEFAULT_SECURITY_DISTANCE = 0.005
 """Metres kept between a contact and its face's border (half a fingertip radius)."""

@@ -40,22 +40,10 @@ from fcgrasp import convex, planar
 from fcgrasp.frames import FaceMap, PlaneFrame, project_face, project_pieces, thumb_plane
 from fcgrasp.nesting import nested_stage
 from fcgrasp.polyhedron import Face
+from fcgrasp.tolerances import Tolerances
 
 Y_AXIS = (0.0, 1.0)
 """Π_s's y axis: the direction across e_A1A2 along which the bands of §3.2 run."""
-
-
-@dataclass(frozen=True)
-class Tolerances:
-    """Lengths and areas below which a region counts as empty, and the clipping radius."""
-
-    length: float
-    area: float
-    radius: float
-
-    @classmethod
-    def for_size(cls, size: float) -> Tolerances:
-        return cls(length=1e-7 * size, area=1e-10 * size * size, radius=20.0 * size)
 
 
 @dataclass(frozen=True, eq=False)

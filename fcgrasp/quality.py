@@ -15,8 +15,8 @@ import numpy as np
 from fcgrasp import convex
 from fcgrasp.grasp_plane import GraspPlane
 from fcgrasp.polyhedron import Polyhedron
-from fcgrasp.position import Tolerances
 from fcgrasp.selection import FaceSet
+from fcgrasp.tolerances import Tolerances
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import numpy as np
 from fcgrasp import double_parallel, orientation, position
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
+from fcgrasp.tolerances import Tolerances
 
 HALF_SPACE_TOLERANCE = 1e-7
 """A face is in front of a plane when a vertex is this far inside (relative to size)."""
@@ -55,7 +56,7 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
     check_mu(mu)
     faces = polyhedron.contactable_faces
     size = object_size(polyhedron)
-    tol = position.Tolerances.for_size(size)
+    tol = Tolerances.for_size(size)
     front = orientation.in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
     chosen = orientation.select_by_orientation(faces, mu, front)
     order = np.lexsort((chosen.finger2, chosen.finger1, chosen.thumb))

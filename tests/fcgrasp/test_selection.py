@@ -15,8 +15,8 @@ from fcgrasp.contacts import construct_contacts
 from fcgrasp.grasp_plane import GraspPlaneError, build_grasp_plane
 from fcgrasp.loading import polyhedron_from_arrays
 from fcgrasp.nesting import fingers_nested
-from fcgrasp.position import Tolerances
 from fcgrasp.selection import object_size, select_face_sets
+from fcgrasp.tolerances import Tolerances
 
 
 def solid(mesh: trimesh.Trimesh, name: str = "test"):
