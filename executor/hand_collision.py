@@ -100,9 +100,15 @@ class ObjectDistance:
     on_object: np.ndarray
 
 
+def palm_index(hand: Hand) -> int:
+    """The index of the palm's collision object among the hand's geometries."""
+    objects = hand.collision_model.geometryObjects
+    return next(k for k, obj in enumerate(objects) if obj.name.startswith("palm"))
+
+
 def palm_object(hand: Hand):
     """The palm's collision object (a box on the palm frame)."""
-    return next(o for o in hand.collision_model.geometryObjects if o.name.startswith("palm"))
+    return hand.collision_model.geometryObjects[palm_index(hand)]
 
 
 def shape_kind(hand: Hand, geometry: int) -> str:
@@ -230,8 +236,7 @@ def _self_collisions(hand: Hand, poses: list[pin.SE3]) -> list[Collision]:
         for i in by_digit[first]
         for j in by_digit[second]
     ]
-    palm = next(k for k, obj in enumerate(objects) if obj.name.startswith("palm"))
-    pairs += [(j, palm) for j in palm_digit_shapes(hand)]
+    pairs += [(j, palm_index(hand)) for j in palm_digit_shapes(hand)]
     request, result = coal.DistanceRequest(), coal.DistanceResult()
     found = []
     for i, j in pairs:

@@ -10,12 +10,15 @@ durations, gains and disturbances of the run (:class:`SimSettings`,
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
-from executor.approach import Approach
-from executor.sim_object import MassProperties
+if TYPE_CHECKING:  # annotations only: plain data that loads no simulator, IK or mesh code
+    import trimesh
+
+    from executor.approach import Approach
+    from executor.sim_object import MassProperties
 
 
 @dataclass(frozen=True)

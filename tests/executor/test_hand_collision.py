@@ -90,9 +90,9 @@ def test_palm_rule_keeps_the_self_margin(monkeypatch: pytest.MonkeyPatch) -> Non
 
 
 @pytest.mark.parametrize("digit", DIGITS)
-def test_proximal_never_reaches_the_palm_within_its_limits(digit: str) -> None:
-    # Why the proximal phalanx is checked without being excluded: over its whole
-    # abduction x flexion range it stays 6 mm (15 mm joint height - 9 mm radius) clear.
+def test_proximal_stays_clear_of_the_palm_over_a_grid_of_its_range(digit: str) -> None:
+    # Why the proximal phalanx is checked without being excluded: over a 5 x 19 grid of
+    # its abduction x flexion range it stays 6 mm (15 mm joint height - 9 mm radius) clear.
     hand = default_hand()
     names = list(hand.joint_names)
     abd, prox = names.index(f"{digit}_abd"), names.index(f"{digit}_prox")
