@@ -9,7 +9,9 @@ table, so all are contactable), μ = 0.5. The table gives the face count, the se
 §3.2, the time of :func:`fcgrasp.planner.plan` (``top_k=1``, median of
 ``--repeats``), its time per §3.1 set, and, in the same run, the uniform
 sampler's mean time to its first force-closure triple (``bench_planner``'s
-baseline, ``--seeds`` seeds) and the ratio sampler / heuristic.
+baseline, ``--seeds`` seeds, at most ``MAX_SAMPLES`` draws each: ``>`` marks
+a mean that is then a lower bound) and ``heur/samp``, the heuristic's time
+over the sampler's (above 1: the sampler is faster).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from fcgrasp.planner import plan
 
 SPHERE_POINTS = (6, 9, 12, 18, 24)
 MU = 0.5
+MAX_SAMPLES = 100_000
 
 
 def main() -> None:
@@ -34,7 +37,7 @@ def main() -> None:
     args = parser.parse_args()
     header = (
         f"{'faces':>5} {'§3.1 sets':>9} {'accepted':>8} {'heur (ms)':>10} {'µs/set':>7} "
-        f"{'ε heur':>7} {'sampler (ms)':>12} {'ratio':>6}"
+        f"{'ε heur':>7} {'sampler (ms)':>12} {'heur/samp':>9}"
     )
     print(f"Fibonacci-sphere hulls, mu = {MU}; heuristic: median of {args.repeats}")
     print(header)
@@ -47,16 +50,16 @@ def main() -> None:
             result = plan(polyhedron, MU, top_k=1)
             times.append(time.perf_counter() - start)
         t_heur = statistics.median(times)
-        sampler = statistics.fmean(
-            run_sampler(polyhedron, MU, seed, 0.0, 100_000).first_seconds
-            for seed in range(args.seeds)
-        )
+        runs = [run_sampler(polyhedron, MU, seed, 0.0, MAX_SAMPLES) for seed in range(args.seeds)]
+        sampler = statistics.fmean(run.first_seconds for run in runs)
+        mark = "" if all(run.found for run in runs) else ">"
         accepted = sum(face_set.accepted for face_set in result.face_sets)
         epsilon = result.grasps[0].closure.epsilon if result.grasps else float("nan")
         print(
             f"{len(polyhedron.faces):>5} {len(result.face_sets):>9} {accepted:>8} "
             f"{1e3 * t_heur:>10.1f} {1e6 * t_heur / max(len(result.face_sets), 1):>7.0f} "
-            f"{epsilon:>7.4f} {1e3 * sampler:>12.1f} {sampler / t_heur:>6.2f}"
+            f"{epsilon:>7.4f} {mark + f'{1e3 * sampler:.1f}':>12} "
+            f"{('<' if mark else '') + f'{t_heur / sampler:.3g}':>9}"
         )
 
 
