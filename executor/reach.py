@@ -44,6 +44,7 @@ from fcgrasp.limits import normal_lengths
 
 if TYPE_CHECKING:
     from fcgrasp.planner import Plan as PlannerPlan
+    from fcgrasp.polyhedron import Polyhedron
 
 
 @dataclass(frozen=True)
@@ -293,7 +294,7 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
     return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
 
 
-def resting_on_support(polyhedron, support_faces: tuple[int, ...]) -> pin.SE3:
+def resting_on_support(polyhedron: Polyhedron, support_faces: tuple[int, ...]) -> pin.SE3:
     """The pose the plan was made for: the object resting on its support faces at z = 0.
 
     The planner kept the fingers off those faces because they lie on the
