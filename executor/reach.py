@@ -274,28 +274,28 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
 
     Without ``pose_values`` the object rests on the plan's support faces
     (:func:`resting_on_support`). Every support face id is checked against the
-    mesh, whatever the pose.
+    mesh (:meth:`~fcgrasp.polyhedron.Polyhedron.with_support_faces`), whatever
+    the pose.
     """
     from fcgrasp.loading import load_polyhedron
 
-    polyhedron = load_polyhedron(plan.source, scale=plan.scale)
-    for face in plan.support_faces:
-        if not 0 <= face < len(polyhedron.faces):
-            raise InputError(
-                f"plan: support face {face} does not exist on {plan.source} "
-                f"(faces 0..{len(polyhedron.faces) - 1})"
-            )
+    try:
+        polyhedron = load_polyhedron(plan.source, scale=plan.scale).with_support_faces(
+            plan.support_faces
+        )
+    except InputError as error:  # a support face id the mesh does not have
+        raise InputError(f"plan ({plan.source}): {error}") from None
     vertices = np.asarray(polyhedron.vertices, dtype=float)
     if pose_values is None:
-        pose = resting_on_support(polyhedron, plan.support_faces)
+        pose = resting_on_support(polyhedron)
     else:
         pose = object_pose(pose_values, float(vertices[:, 2].min()))
     world = vertices @ pose.rotation.T + pose.translation
     return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
 
 
-def resting_on_support(polyhedron: Polyhedron, support_faces: tuple[int, ...]) -> pin.SE3:
-    """The pose the plan was made for: the object resting on its support faces at z = 0.
+def resting_on_support(polyhedron: Polyhedron) -> pin.SE3:
+    """The pose a plan was made for: the object resting on its support faces at z = 0.
 
     The planner kept the fingers off those faces because they lie on the
     table. When there are none, or one of them is the mesh's own bottom, the
@@ -306,6 +306,7 @@ def resting_on_support(polyhedron: Polyhedron, support_faces: tuple[int, ...]) -
     """
     from fcgrasp.support import pose_on_face, table_support_faces
 
+    support_faces = polyhedron.support_faces
     vertices = np.asarray(polyhedron.vertices, dtype=float)
     standing = table_support_faces(polyhedron.faces, vertices)
     if not support_faces or set(support_faces) & set(standing):
