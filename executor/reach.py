@@ -40,6 +40,7 @@ from executor.kinematics import fingertips
 from executor.object_pose import check_pose_values
 from executor.plan_file import PlannedContacts, grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
+from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
 from fcgrasp.limits import normal_lengths
 
 if TYPE_CHECKING:
@@ -72,6 +73,7 @@ class Plan:
     scale: float
     grasps: tuple[PlannedGrasp, ...]
     support_faces: tuple[int, ...] = ()
+    angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE
 
 
 @dataclass(frozen=True)
@@ -100,6 +102,8 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
     Read with JSON's types (:mod:`executor.plan_file`); ``fields`` names the
     file in the errors (default: "plan"). A relative mesh path that does not
     exist as given is taken relative to ``base``, the plan file's directory.
+    The mesh is reloaded with the plan's ``angle_tolerance`` (radians), so that
+    its face ids are the plan's.
     """
     fields = fields or JsonFields(Path("plan"))
     fields.schema(document)
@@ -120,9 +124,23 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
     support_faces = tuple(
         fields.integer(face, f"object.support_faces[{k}]") for k, face in enumerate(support)
     )
-    if base is not None and not Path(source).is_absolute() and not Path(source).exists():
-        source = str(base / source)
-    return Plan(source, scale, grasps, support_faces)
+    angle = obj.get("angle_tolerance", DEFAULT_ANGLE_TOLERANCE)
+    angle = fields.number(angle, "object.angle_tolerance")
+    if not 0 <= angle < math.pi / 2:
+        raise fields.error("object.angle_tolerance", "an angle in [0, pi/2) radians", angle)
+    return Plan(_mesh_path(source, base, fields), scale, grasps, support_faces, angle)
+
+
+def _mesh_path(source: str, base: Path | None, fields: JsonFields) -> str:
+    """The plan's mesh file: as given, else beside the plan file; an error naming both."""
+    path = Path(source)
+    if path.is_file():
+        return source
+    beside = None if base is None or path.is_absolute() else base / path
+    if beside is not None and beside.is_file():
+        return str(beside)
+    where = f" (nor {beside})" if beside is not None else ""
+    raise InputError(f"{fields.source}: object.source {source}: no such file{where}")
 
 
 def from_planner(planned: PlannerPlan, scale: float) -> Plan:
@@ -134,7 +152,10 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
         PlannedGrasp(k, np.array(grasp.points, dtype=float), grasp.normals)
         for k, grasp in enumerate(planned.grasps)
     )
-    return Plan(planned.polyhedron.source, scale, grasps, planned.polyhedron.support_faces)
+    polyhedron = planned.polyhedron
+    return Plan(
+        polyhedron.source, scale, grasps, polyhedron.support_faces, polyhedron.angle_tolerance
+    )
 
 
 def _planned_grasp(contacts: PlannedContacts, index: int, fields: JsonFields) -> PlannedGrasp:
@@ -280,9 +301,9 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
     from fcgrasp.loading import load_polyhedron
 
     try:
-        polyhedron = load_polyhedron(plan.source, scale=plan.scale).with_support_faces(
-            plan.support_faces
-        )
+        polyhedron = load_polyhedron(
+            plan.source, scale=plan.scale, angle_tolerance=plan.angle_tolerance
+        ).with_support_faces(plan.support_faces)
     except InputError as error:  # a support face id the mesh does not have
         raise InputError(f"plan ({plan.source}): {error}") from None
     vertices = np.asarray(polyhedron.vertices, dtype=float)

@@ -129,6 +129,7 @@ def polyhedron_from_arrays(
         center_of_mass=np.array(mesh.center_mass),
         volume=float(mesh.volume),
         support_faces=table_support_faces(faces, vertices),
+        angle_tolerance=float(angle_tolerance),
     )
 
 

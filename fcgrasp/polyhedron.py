@@ -105,7 +105,9 @@ class Polyhedron:
 
     ``support_faces`` are the ids of the faces that rest on the table and so
     cannot be contacted; by default those lying in the plane z = min z with
-    inward normal +z (DESIGN.md, conventions).
+    inward normal +z (DESIGN.md, conventions). ``angle_tolerance`` (radians) is
+    the one its triangles were grouped into faces with: the face ids hold for
+    that tolerance only, so a plan records it.
     """
 
     source: str
@@ -115,6 +117,7 @@ class Polyhedron:
     center_of_mass: np.ndarray
     volume: float
     support_faces: tuple[int, ...]
+    angle_tolerance: float
 
     @property
     def bounds(self) -> np.ndarray:

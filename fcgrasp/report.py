@@ -1,6 +1,8 @@
-"""The plan as a JSON-ready document (schema 1, docs/formats.md)."""
+"""The plan as a JSON-ready document (schema 1, docs/planner.md, "The plan document")."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 from fcgrasp.planner import Grasp, Plan
 
@@ -25,10 +27,13 @@ def plan_document(result: Plan, scale: float = 1.0) -> dict:
             }
         )
     grasps = [grasp_document(grasp) for grasp in result.grasps]
+    source = Path(polyhedron.source)
     document = {
         "object": {
-            "source": polyhedron.source,
+            # Absolute, so that the plan can be read from anywhere (fcgrasp reach reloads it).
+            "source": str(source.resolve()) if source.is_file() else polyhedron.source,
             "scale": scale,
+            "angle_tolerance": polyhedron.angle_tolerance,
             "center_of_mass": polyhedron.center_of_mass,
             "support_faces": list(polyhedron.support_faces),
             "faces": [

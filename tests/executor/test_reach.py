@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -236,3 +238,53 @@ def test_support_faces_that_include_the_mesh_bottom_keep_the_mesh_as_it_stands()
         assert np.array_equal(pose.rotation, np.eye(3))
     turned, _ = scene_for(Plan(str(OBJECTS / "box.obj"), 1.0, (), (0,)), None)
     assert not np.allclose(turned.rotation, np.eye(3))
+
+
+def _plan_file(capsys, tmp_path, mesh, *extra) -> Path:
+    code = main(["plan", str(mesh), "--mu", "0.5", "--top", "3", "--json", *extra])
+    assert code == 0
+    path = tmp_path / "plans" / "plan.json"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(capsys.readouterr().out)
+    return path
+
+
+def test_a_plan_made_with_a_relative_mesh_path_is_read_from_anywhere(tmp_path, capsys, monkeypatch):
+    # The plan recorded the path as typed ("scenarios/objects/box.obj"); read from another
+    # directory, reach looked for it there and beside the plan, and exited 2.
+    monkeypatch.chdir(OBJECTS.parents[1])
+    path = _plan_file(capsys, tmp_path, Path("scenarios/objects/box.obj"))
+    monkeypatch.chdir(tmp_path)
+    assert json.loads(path.read_text())["object"]["source"] == str(OBJECTS / "box.obj")
+    code, doc = _reach(capsys, path)
+    assert code == 0 and doc["reachable"]
+
+
+def test_a_plan_whose_mesh_is_gone_names_the_places_looked_in(tmp_path, capsys):
+    document = plan_document("gone/box.obj", GRASPS["box.obj"])
+    path = write_plan(tmp_path, "plan.json", document)
+    code = main(["reach", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert f"object.source gone/box.obj: no such file (nor {tmp_path / 'gone/box.obj'})" in err
+
+
+def test_reach_reloads_the_mesh_with_the_plans_angle_tolerance(tmp_path, capsys):
+    # A side folded by 0.5 deg: 7 faces at the default tolerance, 6 at 1 deg. The plan's
+    # face ids are those of the 6; reach reloaded 7 and rested the prism on a side face.
+    from fcgrasp import shapes
+
+    rise = 0.04 * math.tan(math.radians(0.5) / 2)  # the two halves of the y side 0.5 deg apart
+    outline = np.array([[0, 0], [0.08, 0], [0.08, 0.04], [0.04, 0.04 + rise], [0, 0.04]])
+    mesh = tmp_path / "bent.stl"
+    shapes.prism(outline, 0.03).export(mesh)
+    path = _plan_file(capsys, tmp_path, mesh, "--angle-tolerance", "1")
+    document = json.loads(path.read_text())
+    assert document["object"]["angle_tolerance"] == pytest.approx(math.radians(1.0))
+    assert len(document["object"]["faces"]) == 6
+    plan = parse_plan(document)
+    pose, _ = scene_for_plan(path)
+    assert np.array_equal(pose.rotation, np.eye(3))  # it stands on its own bottom
+    code, doc = _reach(capsys, path)
+    assert code == 0 and doc["reachable"]
+    assert plan.angle_tolerance == pytest.approx(math.radians(1.0))
