@@ -2,12 +2,13 @@
 
 :func:`write_figures` writes, into a directory (created if missing):
 
-* ``<stem>_grasp1_pi_s.png``: Π_s of the first grasp's set (Figs. 3a, 5 left):
+* ``<stem>_grasp0_pi_s.png``: Π_s of the first grasp's set (grasp 0: grasps are
+  numbered from 0, as in the plan's JSON) (Figs. 3a, 5 left):
   the projected faces A_i^s, the two lines bounding each face's strip along the
   x axis of Π_s (n_b^s, e or L_c, or n_2^s by type, the direction of e_A1A2),
   the common band (T^s_123 for non-parallel sets, F^s_ig for double sets,
   F^s_123 of A^s_13 and A^s_2 for simple sets), the region F^s, c_m^s and e_A1A2;
-* ``<stem>_grasp1_pi_l.png``, for non-parallel sets only (Fig. 3c): Π_l with
+* ``<stem>_grasp0_pi_l.png``, for non-parallel sets only (Fig. 3c): Π_l with
   A_i^l, the strips along n_i^l and T^l_123;
 * ``<stem>_grasp<k>_pi_p.png`` for each grasp k (Figs. 5 right, 6, 9): Π_p with
   the object's section, the segments a_i, U_a, P^p, c_ua, c_I^p, and for
@@ -49,10 +50,10 @@ def write_figures(plan: Plan, directory: str | Path) -> list[Path]:
         return []
     stem = Path(plan.polyhedron.source).stem
     first = plan.grasps[0]
-    written = [parts.save(_draw_pi_s(plan, first), directory / f"{stem}_grasp1_pi_s.png")]
+    written = [parts.save(_draw_pi_s(plan, first), directory / f"{stem}_grasp0_pi_s.png")]
     if first.face_set.kind == "non-parallel" and "T^l_123" in first.face_set.position.regions:
-        written.append(parts.save(_draw_pi_l(plan, first), directory / f"{stem}_grasp1_pi_l.png"))
-    for rank, grasp in enumerate(plan.grasps, start=1):
+        written.append(parts.save(_draw_pi_l(plan, first), directory / f"{stem}_grasp0_pi_l.png"))
+    for rank, grasp in enumerate(plan.grasps):
         written.append(
             parts.save(_draw_pi_p(plan, grasp), directory / f"{stem}_grasp{rank}_pi_p.png")
         )

@@ -98,9 +98,12 @@ def _print_summary(document: dict) -> None:
         )
         for s in document["face_sets"]
     ]
-    print(f"{document['object']['source']}: mu = {document['mu']}, {len(rows)} sets pass §3.1")
+    print(
+        f"{document['object']['source']}: mu = {document['mu']}, "
+        f"{len(rows)} sets pass the orientation test of §3.1"
+    )
     print(format_table(["finger 1", "finger 2", "thumb", "type", "stage", "Q"], rows))
-    for rank, grasp in enumerate(document.get("grasps", []), start=1):
+    for rank, grasp in enumerate(document.get("grasps", [])):  # from 0, as in the JSON
         print(
             f"\ngrasp {rank}: faces {grasp['faces']} ({grasp['type']}), Q = {grasp['Q']:.4f}, "
             f"epsilon = {grasp['epsilon']:.4g}, force-closure: {grasp['force_closure']}"

@@ -81,4 +81,6 @@ def run(args: argparse.Namespace) -> int:
                     [[f["finger"], f["error_mm"], f["pad_angle_deg"]] for f in doc["fingers"]],
                 )
             )
+        else:
+            print(f"\nunreachable: {document(hand, chosen, tried)['reason']}")
     return 0 if chosen is not None else 1

@@ -288,3 +288,19 @@ def test_reach_reloads_the_mesh_with_the_plans_angle_tolerance(tmp_path, capsys)
     code, doc = _reach(capsys, path)
     assert code == 0 and doc["reachable"]
     assert plan.angle_tolerance == pytest.approx(math.radians(1.0))
+
+
+def test_text_output_says_why_nothing_is_reachable(tmp_path, capsys):
+    # Only the empty table header was printed, exit 1; the reason was in --json alone.
+    document = plan_document(OBJECTS / "box.obj", [])
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    assert code == 1
+    assert capsys.readouterr().out.rstrip().endswith("unreachable: no grasp in the plan")
+
+
+def test_plan_text_numbers_the_grasps_from_0_as_the_json_and_reach_do(capsys):
+    # The text said "grasp 1, 2" for what the JSON, reach and run call grasps 0, 1.
+    assert main(["plan", str(OBJECTS / "box.obj"), "--mu", "0.5", "--top", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "\ngrasp 0: faces" in out and "\ngrasp 1: faces" in out and "grasp 2:" not in out
+    assert "sets pass the orientation test of §3.1" in out

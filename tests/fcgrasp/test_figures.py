@@ -28,18 +28,18 @@ def png_names(directory: Path) -> list[str]:
     ("mesh", "expected"),
     [
         # A simple opposite-parallel set: Π_s and Π_p.
-        ("cube.stl", ["cube_grasp1_pi_p.png", "cube_grasp1_pi_s.png"]),
+        ("cube.stl", ["cube_grasp0_pi_p.png", "cube_grasp0_pi_s.png"]),
         # A non-parallel set: Π_s, Π_l and Π_p.
         (
             "tetrahedron.stl",
             [
-                "tetrahedron_grasp1_pi_l.png",
-                "tetrahedron_grasp1_pi_p.png",
-                "tetrahedron_grasp1_pi_s.png",
+                "tetrahedron_grasp0_pi_l.png",
+                "tetrahedron_grasp0_pi_p.png",
+                "tetrahedron_grasp0_pi_s.png",
             ],
         ),
         # A double opposite-parallel set (§4.2): Π_s and Π_p.
-        ("l_extrusion.obj", ["l_extrusion_grasp1_pi_p.png", "l_extrusion_grasp1_pi_s.png"]),
+        ("l_extrusion.obj", ["l_extrusion_grasp0_pi_p.png", "l_extrusion_grasp0_pi_s.png"]),
     ],
 )
 def test_plan_writes_the_documented_figures(tmp_path, capsys, mesh, expected):
@@ -52,9 +52,9 @@ def test_top_k_adds_one_grasp_plane_per_grasp(tmp_path, capsys):
     argv = ["plan", str(OBJECTS / "box.obj"), "--mu", "0.5", "--top", "2"]
     assert main([*argv, "--figures", str(tmp_path)]) == 0
     assert png_names(tmp_path) == [
+        "box_grasp0_pi_p.png",
+        "box_grasp0_pi_s.png",
         "box_grasp1_pi_p.png",
-        "box_grasp1_pi_s.png",
-        "box_grasp2_pi_p.png",
     ]
 
 
