@@ -329,7 +329,7 @@ def resting_on_support(polyhedron: Polyhedron) -> pin.SE3:
 
     support_faces = polyhedron.support_faces
     vertices = np.asarray(polyhedron.vertices, dtype=float)
-    standing = table_support_faces(polyhedron.faces, vertices)
+    standing = table_support_faces(polyhedron.faces, vertices, polyhedron.angle_tolerance)
     if not support_faces or set(support_faces) & set(standing):
         return object_pose(None, float(vertices[:, 2].min()))
     transform = pose_on_face(polyhedron, support_faces[0])

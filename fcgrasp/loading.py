@@ -128,7 +128,7 @@ def polyhedron_from_arrays(
         faces=faces,
         center_of_mass=np.array(mesh.center_mass),
         volume=float(mesh.volume),
-        support_faces=table_support_faces(faces, vertices),
+        support_faces=table_support_faces(faces, vertices, angle_tolerance),
         angle_tolerance=float(angle_tolerance),
     )
 

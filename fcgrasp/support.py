@@ -20,16 +20,27 @@ HULL_COPLANAR_TOLERANCE = np.radians(0.01)
 """Adjacent convex-hull triangles within this angle form one resting facet (radians)."""
 
 
-def table_support_faces(faces: tuple[Face, ...], vertices: np.ndarray) -> tuple[int, ...]:
-    """Ids of the faces lying in the table plane z = min z, inward normal +z."""
+def table_support_faces(
+    faces: tuple[Face, ...], vertices: np.ndarray, angle_tolerance: float = 0.0
+) -> tuple[int, ...]:
+    """Ids of the faces lying in the table plane z = min z, inward normal +z.
+
+    A face grouped from triangles up to ``angle_tolerance`` apart (radians) is
+    only that flat: its corners may stand up to its extent times
+    sin(angle_tolerance) off its plane (a scanned or noisy bottom), so that
+    much is allowed above z = min z, besides 1e-6 of the object's size.
+    """
     z_min = float(vertices[:, 2].min())
-    height_tolerance = 1e-6 * float(np.ptp(vertices, axis=0).max())
-    return tuple(
-        face.id
-        for face in faces
-        if face.normal[2] > np.cos(TABLE_NORMAL_TOLERANCE)
-        and np.all(np.abs(face.vertices[:, 2] - z_min) <= height_tolerance)
-    )
+    exact = 1e-6 * float(np.ptp(vertices, axis=0).max())
+    support = []
+    for face in faces:
+        extent = float(np.ptp(face.vertices, axis=0).max())
+        tolerance = exact + extent * np.sin(angle_tolerance)
+        if face.normal[2] > np.cos(TABLE_NORMAL_TOLERANCE) and np.all(
+            np.abs(face.vertices[:, 2] - z_min) <= tolerance
+        ):
+            support.append(face.id)
+    return tuple(support)
 
 
 def stable_resting_rotation(polyhedron: Polyhedron) -> np.ndarray:

@@ -243,3 +243,20 @@ def test_pose_on_a_face_looking_down_turns_the_object_over():
     assert np.linalg.det(pose[:3, :3]) == pytest.approx(1.0)
     on_table = cube.faces[top].vertices @ pose[:3, :3].T + pose[:3, 3]
     assert on_table[:, 2] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_noisy_bottom_merged_by_the_angle_tolerance_is_the_support_face():
+    # A scanned box: its bottom's vertices stand up to 60 um off z = min z. Merged into one
+    # face at 1 deg, the bottom was not a support face (1e-6 of the size is 0.08 um), so
+    # the planner let a finger touch it.
+    box = trimesh.creation.box(extents=(0.08, 0.06, 0.04)).subdivide().subdivide().subdivide()
+    vertices = box.vertices.copy()
+    bottom = np.isclose(vertices[:, 2], vertices[:, 2].min())
+    noise = np.random.default_rng(7).uniform(0.0, 6e-5, size=int(bottom.sum()))
+    vertices[bottom, 2] += noise
+    noisy = polyhedron_from_arrays(vertices, box.faces, angle_tolerance=np.radians(1.0))
+    assert len(noisy.faces) == 6
+    (support,) = noisy.support_faces
+    assert noisy.faces[support].normal[2] > 0.9999
+    exact = polyhedron_from_arrays(vertices, box.faces, angle_tolerance=0.0)
+    assert len(exact.faces) > 6  # at 0 deg the noisy bottom stays many faces
