@@ -54,6 +54,8 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             code = args.run(args)
+            # Text still in the buffer fails here, not at exit (status 120, "Exception ignored").
+            sys.stdout.flush()
         for warning in caught:
             if issubclass(warning.category, FcgraspWarning):
                 sys.stderr.write(f"fcgrasp: warning: {warning.message}\n")

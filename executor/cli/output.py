@@ -28,7 +28,28 @@ def to_jsonable(value):
 
 def print_json(document: dict) -> None:
     """Print a JSON document with the schema version first."""
-    sys.stdout.write(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+    write_stdout(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+
+
+def write_stdout(text: str) -> None:
+    """Write ``text`` to stdout in full and flush it; BrokenPipeError when the reader has gone.
+
+    With ``PYTHONUNBUFFERED`` (``python -u``) ``sys.stdout`` writes straight to the file
+    descriptor and ignores a short write: a document larger than the pipe, whose reader
+    left half way (``| head -c 10``), lost its tail silently and the command exited 0 instead
+    of 141. So the bytes go to the binary layer until all are taken or the write fails.
+    """
+    stream = sys.stdout
+    binary = getattr(stream, "buffer", None)
+    if binary is None:  # a text-only stream (io.StringIO)
+        stream.write(text)
+        stream.flush()
+        return
+    stream.flush()  # text written before this goes first
+    data = memoryview(text.encode(stream.encoding or "utf-8", stream.errors or "strict"))
+    while data:
+        data = data[binary.write(data) or 0 :]  # None or 0: a non-blocking stream is full
+    binary.flush()
 
 
 def format_table(headers: Sequence[str], rows: Sequence[Sequence]) -> str:

@@ -290,3 +290,61 @@ def test_a_closed_output_pipe_stops_quietly():
     _, stderr = plan.communicate(timeout=60)
     assert plan.returncode == 141
     assert stderr == b""
+
+
+def _cylinder(tmp_path: Path, sides: int = 400) -> Path:
+    """A mesh whose `faces --json` (~300 kB) is several times a pipe's 64 kB buffer."""
+    import trimesh
+
+    path = tmp_path / "cylinder.obj"
+    trimesh.creation.cylinder(radius=0.05, height=0.1, sections=sides).export(path)
+    return path
+
+
+@pytest.mark.parametrize("unbuffered", ["1", None])
+def test_a_large_json_document_to_a_pipe_closed_early_stops_with_141(tmp_path, unbuffered):
+    # The reader leaves after 10 bytes (`| head -c 10`) while the document is being written.
+    # With PYTHONUNBUFFERED the short write was not retried: the tail was dropped and exit 0.
+    env = {key: value for key, value in os.environ.items() if key != "PYTHONUNBUFFERED"}
+    if unbuffered:
+        env["PYTHONUNBUFFERED"] = unbuffered
+    entry = "import sys; from executor.cli import main; sys.exit(main())"
+    faces = subprocess.Popen(
+        [sys.executable, "-c", entry, "faces", str(_cylinder(tmp_path)), "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        bufsize=0,
+        env=env,
+    )
+    assert faces.stdout.read(10) == b'{\n  "schem'
+    faces.stdout.close()
+    _, stderr = faces.communicate(timeout=120)
+    assert faces.returncode == 141, stderr
+    assert stderr == b""
+
+
+def test_print_json_retries_a_short_write_until_the_pipe_fails(monkeypatch):
+    # What python -u puts behind sys.stdout: a text layer writing through to the raw file, which
+    # takes 4096 bytes and then finds its reader gone. The short write used to pass unnoticed.
+    import io
+
+    from executor.cli.output import print_json
+
+    class ClosingPipe(io.RawIOBase):
+        def __init__(self):
+            self.taken = b""
+
+        def writable(self):
+            return True
+
+        def write(self, data):
+            if self.taken:
+                raise BrokenPipeError(32, "Broken pipe")
+            self.taken = bytes(data[:4096])
+            return len(self.taken)
+
+    pipe = ClosingPipe()
+    monkeypatch.setattr(sys, "stdout", io.TextIOWrapper(pipe, write_through=True))
+    with pytest.raises(BrokenPipeError):
+        print_json({"values": list(range(10_000))})
+    assert pipe.taken.startswith(b'{\n  "schema": 1')
