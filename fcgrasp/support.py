@@ -50,7 +50,9 @@ def stable_resting_rotation(polyhedron: Polyhedron) -> np.ndarray:
     contains the projection of the centre of mass; the most stable is the one
     whose centre of mass is lowest above it (least potential energy), ties
     broken by the larger distance from the projected centre of mass to the
-    facet's boundary, then by facet order. Deterministic: no sampling.
+    facet's boundary, then in favour of the facet the mesh stands on as given
+    (a box standing on its bottom stays so, not on its equally stable top),
+    then by facet order; heights compare to 1e-9 m. Deterministic: no sampling.
     """
     hull = polyhedron.convex_hull
     com = polyhedron.center_of_mass
@@ -68,7 +70,8 @@ def stable_resting_rotation(polyhedron: Polyhedron) -> np.ndarray:
         if not outline.contains(centre):
             continue
         height = float((rotation @ com)[2] - points[:, 2].mean())
-        key = (round(height, 9), -outline.exterior.distance(centre), facet_index)
+        moved = not np.allclose(rotation, np.eye(3), atol=1e-12)
+        key = (round(height, 9), -outline.exterior.distance(centre), moved, facet_index)
         if best_key is None or key < best_key:
             best_key, best_rotation = key, rotation
     if best_rotation is None:  # every hull facet tips: keep the pose as given

@@ -260,3 +260,14 @@ def test_a_noisy_bottom_merged_by_the_angle_tolerance_is_the_support_face():
     assert noisy.faces[support].normal[2] > 0.9999
     exact = polyhedron_from_arrays(vertices, box.faces, angle_tolerance=0.0)
     assert len(exact.faces) > 6  # at 0 deg the noisy bottom stays many faces
+
+
+@pytest.mark.parametrize("extents", [(0.08, 0.05, 0.03), (0.1, 0.08, 0.002), (0.5, 0.4, 0.3)])
+def test_a_box_standing_on_its_bottom_is_not_turned_onto_its_equally_stable_top(tmp_path, extents):
+    # Top and bottom tie, and facet order chose the top: a half turn, R = diag(-1, 1, -1),
+    # for a box that stood on its bottom already (trimesh's box saved as STL).
+    box = trimesh.creation.box(extents=extents)
+    box.apply_translation([0.0, 0.0, extents[2] / 2])
+    box.export(tmp_path / "box.stl")
+    polyhedron = load_polyhedron(tmp_path / "box.stl")
+    assert np.array_equal(stable_resting_rotation(polyhedron), np.eye(3))
