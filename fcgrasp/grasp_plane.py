@@ -19,8 +19,9 @@ leans by φ < α. ``orientation`` says which plane was used.
 
 Decision: P^p of non-parallel and simple sets (the common region of the
 strips swept by a_i along n_i^p) is clipped to U_a, as the paper does for
-double sets; unclipped it can reach outside the object, and area(P^p) over
-area(U_ob^p) would no longer stay in [0, 1] as q2 requires.
+double sets; unclipped it can reach outside the object's convex hull, and
+area(P^p) over area(U_ob^p) would no longer stay in [0, 1] as q2 requires.
+(U_a is convex: on a concave object P^p may still reach into a notch.)
 """
 
 from __future__ import annotations
