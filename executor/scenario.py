@@ -151,8 +151,9 @@ def _check_duration(settings: SimSettings) -> None:
 
 def _mu(value: float) -> float:
     """The friction coefficient as the planner takes it (:func:`fcgrasp.limits.check_mu`)."""
+    value = _positive("object.mu", value)  # its message names the key already
     try:
-        return check_mu(_positive("object.mu", value))
+        return check_mu(value)
     except InputError as error:
         raise InputError(f"scenario key 'object.mu': {error}") from None
 

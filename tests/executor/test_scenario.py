@@ -169,3 +169,11 @@ def test_run_with_a_hand_urdf_that_is_not_one_exits_2(tmp_path, capsys):
     not_urdf.write_text("v 0 0 0\n")
     path = _write(tmp_path, f'[object]\n{MESH}\n[hand]\nurdf = "hand.urdf"\n')
     _one_line_error(capsys, ["run", path, "--out", tmp_path / "out"], "hand.urdf: not a URDF file")
+
+
+def test_a_bad_mu_names_its_key_once(tmp_path):
+    # "scenario key 'object.mu': scenario key 'object.mu': expected a positive number"
+    for value in ("-1", "0", "1e100"):
+        with pytest.raises(InputError) as caught:
+            load_scenario(_write(tmp_path, f"[object]\n{MESH}\nmu = {value}\n"))
+        assert str(caught.value).count("object.mu") == 1, caught.value
