@@ -15,7 +15,7 @@ from pathlib import Path
 from executor.force_problem import MAX_LOAD
 from executor.grasp_map import STANDARD_GRAVITY
 from executor.object_pose import check_pose_values
-from executor.sim_types import Disturbance, SimSettings
+from executor.sim_types import Disturbance, SimSettings, disturbance_steps
 from fcgrasp.errors import InputError
 from fcgrasp.limits import check_mu
 
@@ -173,24 +173,48 @@ def check_mass(mass: float, what: str) -> float:
     return mass
 
 
-def _disturbances(raw: list) -> tuple[Disturbance, ...]:
+def _magnitude(key: str, vector: tuple[float, ...], unit: str) -> tuple[float, ...]:
+    """A force (N) or torque (N m) no larger than the force QP's loads (MAX_LOAD)."""
+    size = math.hypot(*vector)
+    if size > MAX_LOAD:
+        raise InputError(
+            f"scenario key {key!r}: its magnitude is {size:.4g} {unit}, more than the force "
+            f"QP's {MAX_LOAD:g} {unit}"
+        )
+    return vector
+
+
+def _disturbances(raw: list, time_step: float) -> tuple[Disturbance, ...]:
+    """Each disturbance's wrench, start (default 0) and duration (required, >= one step)."""
     out = []
     for k, item in enumerate(raw):
         key = f"execution.disturbances[{k}]"
         if not isinstance(item, dict):
             raise InputError(
-                f"scenario key {key!r}: expected a table {{force, torque, start, ...}}"
+                f"scenario key {key!r}: expected a table {{force, torque, start, duration}}"
             )
         for name, value in item.items():
             if name not in _DISTURBANCE:
                 raise InputError(f"scenario: unknown key {key + '.' + name!r}")
             _check_type(f"{key}.{name}", value, _DISTURBANCE[name])
+        force = _vector(f"{key}.force", item.get("force", [0, 0, 0]), 3)
+        torque = _vector(f"{key}.torque", item.get("torque", [0, 0, 0]), 3)
+        if "duration" not in item:  # a default of 0 made a disturbance that never acted
+            raise InputError(
+                f"scenario key {key + '.duration'!r} is missing: how long it acts (s, > 0)"
+            )
+        duration = _positive(f"{key}.duration", item["duration"])
+        if duration < time_step * (1.0 - 1e-9):
+            raise InputError(
+                f"scenario key {key + '.duration'!r}: {duration:g} s is shorter than one time "
+                f"step (execution.time_step = {time_step:g} s); PyBullet pushes for whole steps"
+            )
         out.append(
             Disturbance(
-                force=_vector(f"{key}.force", item.get("force", [0, 0, 0]), 3),
-                torque=_vector(f"{key}.torque", item.get("torque", [0, 0, 0]), 3),
+                force=_magnitude(f"{key}.force", force, "N"),
+                torque=_magnitude(f"{key}.torque", torque, "N m"),
                 start=_positive(f"{key}.start", item.get("start", 0.0), zero_ok=True),
-                duration=_positive(f"{key}.duration", item.get("duration", 0.0), zero_ok=True),
+                duration=duration,
             )
         )
     return tuple(out)
@@ -248,14 +272,18 @@ def load_scenario(path: str | Path) -> Scenario:
     f_max = _positive("hand.f_max", hand.get("f_max", DEFAULT_F_MAX))
     if f_min > f_max:
         raise InputError(f"scenario key 'hand.f_min': {f_min} N exceeds hand.f_max = {f_max} N")
-    time_step = _positive("execution.time_step", execution.get("time_step", defaults.time_step))
+    time_step = _at_most(
+        "execution.time_step",
+        _positive("execution.time_step", execution.get("time_step", defaults.time_step)),
+        MAX_TIME_STEP,
+        " s",
+        "PyBullet contacts need it",
+    )
     lift = _positive(
         "execution.lift_height", execution.get("lift_height", defaults.lift_height), True
     )
     settings = SimSettings(
-        time_step=_at_most(
-            "execution.time_step", time_step, MAX_TIME_STEP, " s", "PyBullet contacts need it"
-        ),
+        time_step=time_step,
         solver_iterations=_at_least_one(
             "execution.solver_iterations",
             execution.get("solver_iterations", defaults.solver_iterations),
@@ -269,7 +297,7 @@ def load_scenario(path: str | Path) -> Scenario:
         log_every=_at_least_one(
             "execution.log_every", execution.get("log_every", defaults.log_every)
         ),
-        disturbances=_disturbances(execution.get("disturbances", [])),
+        disturbances=_disturbances(execution.get("disturbances", []), time_step),
     )
     _check_duration(settings)
     for k, d in enumerate(settings.disturbances):
@@ -279,6 +307,10 @@ def load_scenario(path: str | Path) -> Scenario:
                 f"{d.start + d.duration:g} s, after the hold phase (hold_time = "
                 f"{settings.hold_time:g} s)"
             )
+    try:  # the steps the simulation will push in: at least one each, inside the hold
+        disturbance_steps(settings)
+    except InputError as error:
+        raise InputError(f"scenario key 'execution.disturbances': {error}") from None
     mass = obj.get("mass")
     return Scenario(
         path=path,

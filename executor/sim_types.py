@@ -3,16 +3,20 @@
 Plain data for :func:`executor.simulation.simulate`: the time step, phase
 durations, gains and disturbances of the run (:class:`SimSettings`,
 :class:`Disturbance`), the object and the hand's grasp
-(:class:`GraspToExecute`), and the verdict with what happened on the way
-(:class:`SimResult`).
+(:class:`GraspToExecute`), the verdict with what happened on the way
+(:class:`SimResult`), and the hold steps each disturbance acts in
+(:func:`disturbance_steps`).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from fcgrasp.errors import InputError
 
 if TYPE_CHECKING:  # annotations only: plain data that loads no simulator, IK or mesh code
     import trimesh
@@ -23,7 +27,9 @@ if TYPE_CHECKING:  # annotations only: plain data that loads no simulator, IK or
 
 @dataclass(frozen=True)
 class Disturbance:
-    """A force (N) and torque (N m) on the centre of mass, world frame, from ``start`` (s)."""
+    """A force (N) and torque (N m) on the centre of mass, world frame, from ``start`` (s)
+    for ``duration`` (s), which must be at least one time step (:func:`disturbance_steps`;
+    the default 0 is refused)."""
 
     force: tuple[float, float, float] = (0.0, 0.0, 0.0)
     torque: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -107,3 +113,40 @@ class SimResult:
             "phase_wall_times": self.phase_wall_times,
             "settings": self.settings,
         }
+
+
+def steps_of(seconds: float, dt: float) -> int:
+    """Whole time steps in ``seconds``: the nearest integer, halves rounded up (not to even).
+
+    Within 1e-9 of a step a half counts as one (0.50025 / 0.0005 is 1000.4999999999999 in
+    floating point), so that times which add up in seconds add up in steps.
+    """
+    return math.floor(seconds / dt + 0.5 + 1e-9)
+
+
+def disturbance_steps(settings: SimSettings) -> list[tuple[int, int]]:
+    """(first hold step, steps) of each disturbance: hold steps ``steps_of(start)`` up to
+    ``steps_of(start + duration)`` (exclusive), cut at the hold's end.
+
+    PyBullet clears external forces after every step, so a disturbance acts for
+    a whole number of steps, each one pushing with the full force for dt: it
+    cannot act for less than one. A window shorter than a step would be rounded
+    to no step at all (the run then reports a disturbance that never acted) or
+    stretched to one (more impulse than asked), so it is refused, as is one that
+    starts after the hold's last step: :class:`InputError`. With ``duration`` at
+    least one time step and ``start + duration <= hold_time`` (the scenario's
+    rules) every disturbance gets at least one step inside the hold.
+    """
+    dt = settings.time_step
+    hold = max(1, steps_of(settings.hold_time, dt))
+    windows = []
+    for k, d in enumerate(settings.disturbances):
+        first = steps_of(d.start, dt)
+        end = min(steps_of(d.start + d.duration, dt), hold)
+        if d.start < 0 or end - first < 1:
+            raise InputError(
+                f"disturbance {k} (start {d.start:g} s, duration {d.duration:g} s): acts for no "
+                f"whole time step ({dt:g} s) inside the hold (0 to {settings.hold_time:g} s)"
+            )
+        windows.append((first, end - first))
+    return windows

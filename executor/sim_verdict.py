@@ -3,7 +3,8 @@
 Held: all through lift and hold (disturbances included), the object's pose in
 the palm frame stays within :data:`HELD_DISTANCE` (1 cm) and :data:`HELD_ANGLE`
 (10 deg) of its pose at the end of the squeeze, sampled every
-:data:`PEAK_EVERY` steps and at each phase's end (:class:`Peaks`, also per
+:data:`PEAK_EVERY` steps, at each phase's end and, in the hold, at the first
+and last step of every disturbance and of its window (:class:`Peaks`, also per
 disturbance). :func:`verdict` turns those peaks, the fingertips' slip and the
 measured forces into the :class:`~executor.sim_types.SimResult` of a run.
 """
@@ -38,15 +39,32 @@ def relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
 class Peaks:
     """Largest motion of the object in the hand (from its pose at the end of squeeze).
 
-    Per phase (lift, hold), and per disturbance from its first hold step until
-    the next disturbance starts (or the hold ends).
+    Per phase (lift, hold), and per disturbance over its window: from its first
+    hold step until the next disturbance starts (or the hold ends).
+
+    ``windows`` are the disturbances' (first hold step, steps) pairs. Besides every
+    :data:`PEAK_EVERY` steps, :meth:`due` samples the first and last step of
+    each disturbance and of each window, so a window shorter than PEAK_EVERY
+    steps (a disturbance in the hold's last steps, or one followed closely by
+    the next) is sampled too; before, such a window had no sample and its
+    peak was reported as 0, and a window starting at the hold's end raised.
     """
 
     def __init__(self, windows: list[tuple[int, int]], hold_steps: int) -> None:
-        starts = sorted({first for first, _ in windows} | {hold_steps})
-        self.windows = [(first, min(s for s in starts if s > first)) for first, _ in windows]
+        starts = {first for first, _ in windows} | {hold_steps}
+        self.windows = [
+            (first, min((s for s in starts if s > first), default=max(first, hold_steps)))
+            for first, _ in windows
+        ]
+        self.edges: set[int] = set()
+        for (first, count), (_, end) in zip(windows, self.windows, strict=True):
+            self.edges |= {first, first + count - 1, end - 1} if end > first else set()
         self.phases = {"lift": [0.0, 0.0], "hold": [0.0, 0.0]}
         self.each = [[0.0, 0.0] for _ in windows]
+
+    def due(self, phase: str, k: int) -> bool:
+        """True when step k (0-based) of ``phase`` is to be sampled."""
+        return (k + 1) % PEAK_EVERY == 0 or (phase == "hold" and k in self.edges)
 
     def record(self, phase: str, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
         """Step k of ``phase``: the object's pose in the hand against its squeeze-end pose."""
@@ -90,7 +108,7 @@ def tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.nda
 
 def verdict(run: _Run, samples: dict, phases: dict, peaks: Peaks) -> SimResult:
     """Held: the object stayed within the limits of its squeeze-end pose in the hand all
-    through lift and hold (sampled every :data:`PEAK_EVERY` steps and at each phase's end)."""
+    through lift and hold (sampled as :meth:`Peaks.due` says and at each phase's end)."""
     distance, angle = peaks.largest
     lifted = phases["hold"]["object_xyz_end"][2] - phases["settle"]["object_xyz_end"][2]
     held = distance < HELD_DISTANCE and angle < HELD_ANGLE

@@ -37,8 +37,8 @@ from executor.native_output import redirected_output
 from executor.sim_hand import HandBody, load_hand_body
 from executor.sim_log import StepLog, render_picture, start_state_logs, stop_state_logs
 from executor.sim_object import create_object_body, pose_from_pybullet, push
-from executor.sim_types import GraspToExecute, SimResult, SimSettings
-from executor.sim_verdict import PEAK_EVERY, Peaks, relative, tips_in_object, verdict
+from executor.sim_types import GraspToExecute, SimResult, SimSettings, disturbance_steps, steps_of
+from executor.sim_verdict import Peaks, relative, tips_in_object, verdict
 from executor.torques import hand_torques
 
 PHASES = ("settle", "close", "squeeze", "lift", "hold")
@@ -105,10 +105,7 @@ class _Run:
         self.touched: dict[str, dict] = {}
         self.phase = "settle"
         self.last_torques = np.zeros(9)
-        dt = settings.time_step
-        self.disturbance_steps = [
-            (round(d.start / dt), round(d.duration / dt)) for d in settings.disturbances
-        ]
+        self.disturbance_steps = disturbance_steps(settings)
 
     # -- state ------------------------------------------------------------------
     def object_pose(self) -> np.ndarray:
@@ -215,11 +212,12 @@ def simulate(
     settings = SimSettings() if settings is None else settings
     cache = Path(cache_dir) if cache_dir is not None else Path.home() / ".cache" / "fcgrasp"
     started = time.perf_counter()
+    disturbance_steps(settings)  # InputError before PyBullet starts
     run = _Run(hand, grasp, settings, out_dir, cache)
     dt = settings.time_step
     phases, walls = {}, {}
     try:
-        n = {name: max(1, round(getattr(settings, f"{name}_time") / dt)) for name in PHASES}
+        n = {name: max(1, steps_of(getattr(settings, f"{name}_time"), dt)) for name in PHASES}
         samples: dict[str, np.ndarray] = {}
         peaks = Peaks(run.disturbance_steps, n["hold"])
         run.position_control(run.q_open[7:])
@@ -246,7 +244,7 @@ def simulate(
                 forces = run.step(phase)
                 if forces is not None and phase in ("squeeze", "hold") and k >= n[phase] // 2:
                     forces_sum, force_samples = forces_sum + forces, force_samples + 1
-                if phase in ("lift", "hold") and (k + 1) % PEAK_EVERY == 0:
+                if phase in ("lift", "hold") and peaks.due(phase, k):
                     peaks.record(phase, k, run.in_hand(), samples["squeeze_in_hand"])
             world1, wrist1 = run.object_pose(), run.hand_body.wrist()
             in_hand0, in_hand1 = np.linalg.inv(wrist0) @ world0, np.linalg.inv(wrist1) @ world1

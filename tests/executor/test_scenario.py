@@ -171,6 +171,60 @@ def test_run_with_a_hand_urdf_that_is_not_one_exits_2(tmp_path, capsys):
     _one_line_error(capsys, ["run", path, "--out", tmp_path / "out"], "hand.urdf: not a URDF file")
 
 
+def _disturbance(tmp_path: Path, disturbance: str, hold: str = "hold_time = 0.5\n") -> Path:
+    return _write(
+        tmp_path, f"[object]\n{MESH}\n[execution]\n{hold}disturbances = [{{{disturbance}}}]\n"
+    )
+
+
+@pytest.mark.parametrize(
+    "disturbance",
+    [
+        # start + duration <= hold_time, but shorter than one 0.5 ms step: the verdict's
+        # Peaks raised "ValueError: min() arg is an empty sequence" (a traceback).
+        "force = [0.1, 0, 0], start = 0.4999, duration = 0.0001",
+        "force = [0.1, 0, 0], start = 0.5, duration = 0",
+    ],
+)
+def test_a_disturbance_shorter_than_a_time_step_exits_2_with_one_line(
+    tmp_path, capsys, disturbance
+):
+    path = _disturbance(tmp_path, disturbance)
+    _one_line_error(
+        capsys, ["run", path, "--out", tmp_path / "out"], "'execution.disturbances[0].duration'"
+    )
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_disturbance_of_one_time_step_at_the_end_of_the_hold_is_accepted(tmp_path):
+    path = _disturbance(tmp_path, "force = [0.1, 0, 0], start = 0.4995, duration = 0.0005")
+    (disturbance,) = load_scenario(path).settings.disturbances
+    assert disturbance.duration == 0.0005
+
+
+def test_a_disturbance_without_a_duration_is_refused_and_start_defaults_to_0(tmp_path):
+    # It became duration 0: a push that never acted, and the run reported "held".
+    with pytest.raises(InputError, match=r"'execution\.disturbances\[0\]\.duration' is missing"):
+        load_scenario(_disturbance(tmp_path, "force = [0, 0, -50], start = 0.2"))
+    path = _disturbance(tmp_path, "force = [0, 0, -1], duration = 0.1")
+    (disturbance,) = load_scenario(path).settings.disturbances
+    assert disturbance.start == 0.0 and disturbance.duration == 0.1
+
+
+@pytest.mark.parametrize(
+    ("disturbance", "fragment"),
+    [
+        ("force = [0, 0, -2e6], duration = 0.1", "'execution.disturbances[0].force': its magn"),
+        ("torque = [1e6, 1e6, 0], duration = 0.1", "1.414e+06 N m, more than the force QP's"),
+        ("force = [1, 0, 0], duration = -0.1", "expected a positive number, got -0.1"),
+    ],
+)
+def test_disturbance_sizes_are_range_checked(tmp_path, disturbance, fragment):
+    with pytest.raises(InputError) as caught:
+        load_scenario(_disturbance(tmp_path, disturbance))
+    assert fragment in str(caught.value)
+
+
 def test_a_bad_mu_names_its_key_once(tmp_path):
     # "scenario key 'object.mu': scenario key 'object.mu': expected a positive number"
     for value in ("-1", "0", "1e100"):

@@ -273,5 +273,48 @@ def test_held_is_judged_on_the_largest_motion_in_lift_and_hold_not_only_at_the_e
     assert lift_only.largest[1] == pytest.approx(np.pi / 2)
 
 
+def test_every_disturbance_window_is_sampled_however_short():
+    """A window shorter than PEAK_EVERY steps had no sample (its peak read 0), and one
+    starting at the hold's last step raised "min() arg is an empty sequence"."""
+    peaks = Peaks(windows=[(4, 1), (7, 1), (19, 1)], hold_steps=20)
+    assert [k for k in range(20) if peaks.due("hold", k)] == [4, 6, 7, 9, 18, 19]
+    assert not peaks.due("lift", 4) and peaks.due("lift", 9)
+    moved = np.eye(4)
+    moved[1, 3] = 0.002
+    for k in (4, 6, 7, 19):
+        peaks.record("hold", k, moved if k in (4, 19) else np.eye(4), np.eye(4))
+    each = [d["max_relative_to_hand"] for d in peaks.disturbances([_Push()] * 3)]
+    assert each == pytest.approx([0.002, 0.0, 0.002])
+    past_the_hold = Peaks(windows=[(20, 0)], hold_steps=20)  # raised; simulate refuses it now
+    assert past_the_hold.disturbances([_Push()])[0]["max_relative_to_hand"] == 0.0
+
+
+def test_disturbance_steps_are_whole_steps_inside_the_hold():
+    from executor.sim_types import Disturbance, disturbance_steps
+    from fcgrasp.errors import InputError
+
+    def steps(hold_time, *windows):
+        disturbances = tuple(Disturbance((1.0, 0, 0), start=a, duration=d) for a, d in windows)
+        return disturbance_steps(SimSettings(hold_time=hold_time, disturbances=disturbances))
+
+    assert steps(2.0, (0.2, 0.5), (1.0, 0.3)) == [(400, 1000), (2000, 600)]  # the shipped ones
+    assert steps(0.5, (0.4995, 0.0005)) == [(999, 1)]  # the hold's last step
+    # 0.50025 / 0.0005 is 1000.4999999999999: rounded to even, the hold had 1000 steps and a
+    # one-step push from 0.49975 s started at step 1000, after it
+    assert steps(0.50025, (0.49975, 0.0005)) == [(1000, 1)]
+    for window in ((0.4999, 0.0001), (0.5, 0.0), (0.2, 0.0002)):
+        with pytest.raises(InputError, match="acts for no whole time step"):
+            steps(0.5, window)
+
+
+def test_simulate_refuses_a_disturbance_shorter_than_a_step_before_starting_pybullet():
+    from executor.sim_types import Disturbance
+    from fcgrasp.errors import InputError
+
+    settings = SimSettings(hold_time=0.5, disturbances=(Disturbance(start=0.5, duration=0.0),))
+    with pytest.raises(InputError, match=r"disturbance 0 \(start 0.5 s, duration 0 s\)"):
+        simulate(None, None, settings)  # neither hand nor grasp is looked at
+
+
 class _Push:
     force, torque, start, duration = (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, 0.1
