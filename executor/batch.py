@@ -1,4 +1,11 @@
-"""Many scenarios in parallel processes; one row per scenario, one failure stops nothing."""
+"""Many scenarios in parallel processes; one row per scenario, one failure stops nothing.
+
+A row's ``exit`` is what ``fcgrasp run`` exits with for that scenario (0 held, 1
+a negative answer, 2 bad input), or :data:`EXIT_CRASHED` (3) when the run
+raised anything else: a bug, not an answer about the grasp, which ``fcgrasp
+run`` would end with a traceback; its stage is "error" and its reason the
+exception's type and message.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +19,8 @@ from fcgrasp.errors import InputError
 from fcgrasp.output_dir import make_output_dir
 
 COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
+EXIT_CRASHED = 3
+"""A row's exit when its run crashed (neither an answer, 1, nor bad input, 2)."""
 
 
 def run_one(path: str, out: str) -> dict:
@@ -31,7 +40,7 @@ def run_one(path: str, out: str) -> dict:
     except FcgraspError as error:
         row.update(exit=2, stage="input", reason=str(error))
     except Exception as error:  # a crash of one run is reported, the batch goes on
-        row.update(exit=3, stage="error", reason=f"{type(error).__name__}: {error}")
+        row.update(exit=EXIT_CRASHED, stage="error", reason=f"{type(error).__name__}: {error}")
     row["seconds"] = round(time.perf_counter() - started, 2)
     return row
 

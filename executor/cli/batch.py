@@ -1,7 +1,9 @@
 """``fcgrasp batch SCENARIO... --out DIR [--jobs N]``: run many scenarios in parallel.
 
 Each scenario runs in its own process into DIR/<scenario name>/; a progress
-line per finished run, then a summary table (also DIR/summary.csv). Exit 0
+line per finished run, then a summary table (also DIR/summary.csv) whose
+`exit` column is each run's exit code: 0 held, 1 a negative answer, 2 bad
+input, 3 the run crashed (stage "error", the exception in `reason`). Exit 0
 when every object was held, 1 otherwise (one failure doesn't stop the batch).
 """
 

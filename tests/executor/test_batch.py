@@ -62,3 +62,17 @@ def test_batch_starts_no_more_processes_than_scenarios(tmp_path, monkeypatch):
     bad.write_text("[object]\nmu = 0.5\n")
     rows = batch.run_batch([str(bad)], tmp_path / "out", jobs=1000, progress=io.StringIO())
     assert workers == [1] and rows[0]["exit"] == 2
+
+
+def test_a_run_that_crashes_is_a_row_with_exit_3_and_its_exception(tmp_path, monkeypatch):
+    # Exit 3 was in summary.csv but documented nowhere (executor/batch.py, EXIT_CRASHED).
+    import executor.run
+
+    def crash(scenario, out, cache_dir=None):
+        raise ValueError("min() arg is an empty sequence")
+
+    monkeypatch.setattr(executor.run, "run_scenario", crash)
+    row = batch.run_one(str(ROOT / "scenarios" / "box.toml"), str(tmp_path))
+    assert batch.EXIT_CRASHED == 3 and row["exit"] == batch.EXIT_CRASHED
+    assert row["stage"] == "error" and not row["held"]
+    assert row["reason"] == "ValueError: min() arg is an empty sequence"
