@@ -1,10 +1,11 @@
 """One scenario end to end: plan -> reach -> forces -> simulate, each stage's file in ``out``.
 
 Writes plan.json, reach.json, forces.json (the formats ``fcgrasp plan/reach/forces
---json`` print), result.json, log.jsonl, PyBullet's logs and grasp.png. A stage
-that answers "no" (no force-closure grasp, none reachable, no forces within
-the limits, torques over the effort limits) ends the run with its reason;
-result.json is written in every case.
+--json`` print), result.json, log.jsonl, PyBullet's logs and grasp.png
+(:data:`RUN_FILES`; a previous run's are removed first). A stage that answers
+"no" (no force-closure grasp, none reachable, no forces within the limits,
+torques over the effort limits) ends the run with its reason; result.json is
+written in every case.
 """
 
 from __future__ import annotations
@@ -20,9 +21,22 @@ import pinocchio as pin
 
 from executor.cli.output import SCHEMA, to_jsonable
 from executor.scenario import Scenario, check_mass
+from fcgrasp.errors import InputError
 from fcgrasp.output_dir import make_output_dir
 
 EXIT_HELD, EXIT_NEGATIVE = 0, 1
+
+RUN_FILES = (
+    "plan.json",
+    "reach.json",
+    "forces.json",
+    "result.json",
+    "log.jsonl",
+    "grasp.png",
+    "pybullet_robot.bin",
+    "pybullet_contacts.bin",
+)
+"""Every file a run writes into its output directory (executor/sim_log.py names the last four)."""
 
 
 @dataclass
@@ -60,6 +74,22 @@ def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
     pose[:3, :3] = pin.rpy.rpyToMatrix(*scenario.pose[3:])
     pose[:3, 3] = scenario.pose[:3]
     return pose
+
+
+def clear_run_files(out: Path) -> None:
+    """Remove a previous run's files (:data:`RUN_FILES`, nothing else) from ``out``, so that
+    a run which stops earlier, or crashes, leaves no other run's result behind."""
+    for name in RUN_FILES:
+        path = out / name
+        if path.is_dir() and not path.is_symlink():
+            raise InputError(f"output directory {out}: {name} is a directory; a run writes a file")
+        try:
+            path.unlink(missing_ok=True)
+        except OSError as error:
+            raise InputError(
+                f"output directory {out}: cannot remove the previous run's {name} "
+                f"({error.strerror})"
+            ) from None
 
 
 def _pose_values(pose: np.ndarray) -> list[float]:
@@ -122,6 +152,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         volume = polyhedron.mesh.volume
         mass = check_mass(volume * WOOD_DENSITY, f"the default mass ({volume:.4g} m^3 of wood)")
     out = make_output_dir(out, "output directory")
+    clear_run_files(out)
     timing: dict[str, float] = {}
     result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
 

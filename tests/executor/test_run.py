@@ -166,3 +166,27 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     assert push["load_squeeze"] > 5  # 5 times what the planned squeeze resists
     assert push["max_relative_to_hand"] > 0.01
     assert result["phases"]["lift"]["relative_to_hand"] < 0.002  # held until the push
+
+
+def test_a_run_removes_the_previous_runs_files_and_nothing_else(tmp_path, capsys):
+    # A run that stopped earlier left the last run's grasp.png, logs and a result saying held.
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "result.json").write_text('{"schema": 1, "held": true}\n')
+    for name in ("grasp.png", "log.jsonl", "pybullet_robot.bin", "pybullet_contacts.bin"):
+        (out / name).write_text("old run\n")
+    (out / "notes.txt").write_text("mine\n")
+    (out / "grasp.png.bak").write_text("mine\n")
+    code = main(["run", str(ROOT / "scenarios" / "too_heavy.toml"), "--out", str(out)])
+    assert code == 1  # stops at the forces: no simulation files of its own
+    result = json.loads((out / "result.json").read_text())
+    assert result["held"] is False and result["stage"] == "forces"
+    for name in ("grasp.png", "log.jsonl", "pybullet_robot.bin", "pybullet_contacts.bin"):
+        assert not (out / name).exists(), name
+    assert {p.name for p in out.iterdir()} == {
+        "plan.json", "reach.json", "forces.json", "result.json", "notes.txt", "grasp.png.bak",
+    }  # fmt: skip
+    (out / "grasp.png").mkdir()  # a directory where a run writes a file: not removed
+    assert main(["run", str(ROOT / "scenarios" / "too_heavy.toml"), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "grasp.png is a directory" in err
