@@ -38,6 +38,19 @@ RUN_FILES = (
 )
 """Every file a run writes into its output directory (executor/sim_log.py names the last four)."""
 
+TABLE_TOLERANCE = 1e-3
+"""m: how far an explicit ``object.pose`` may put the object's lowest point off the table z = 0.
+
+A pose typed by hand is rounded (to the millimetre, or a rotation's cosines to a
+few digits), which puts a resting object a fraction of a millimetre into the
+table or above it. PyBullet takes that out in the settle (0.2 s): it pushes the
+object out of the plane, or the object drops, by at most this much, and the
+faces within it of z = 0 are the support faces. Further below, the object starts
+inside the table (the reach stage then fails every grasp at length: 10 s of IK
+for a box 10 cm deep); further above, it falls during the settle and is knocked
+over or lands elsewhere than the plan assumed.
+"""
+
 
 @dataclass
 class RunOutcome:
@@ -65,7 +78,11 @@ def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> t
 
 
 def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
-    """T_WO: the resting pose ("auto") or the scenario's X Y Z ROLL PITCH YAW."""
+    """T_WO: the resting pose ("auto") or the scenario's X Y Z ROLL PITCH YAW.
+
+    R = Rz(yaw) Ry(pitch) Rx(roll) (Pinocchio's ``rpyToMatrix``). An explicit pose
+    must put the object on the table: :func:`check_on_table`.
+    """
     from fcgrasp.support import resting_pose
 
     if scenario.pose is None:
@@ -73,7 +90,21 @@ def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
     pose = np.eye(4)
     pose[:3, :3] = pin.rpy.rpyToMatrix(*scenario.pose[3:])
     pose[:3, 3] = scenario.pose[:3]
+    check_on_table(polyhedron, pose)
     return pose
+
+
+def check_on_table(polyhedron, pose: np.ndarray) -> None:
+    """:class:`InputError` unless the object's lowest point at ``pose`` is within
+    :data:`TABLE_TOLERANCE` of the table z = 0."""
+    lowest = float(np.min(polyhedron.mesh.vertices @ pose[2, :3] + pose[2, 3]))
+    if abs(lowest) > TABLE_TOLERANCE:
+        side = "below" if lowest < 0 else "above"
+        raise InputError(
+            f"scenario key 'object.pose': puts the object's lowest point "
+            f"{abs(lowest) * 1e3:.1f} mm {side} the table z = 0 (at most "
+            f"{TABLE_TOLERANCE * 1e3:g} mm either way)"
+        )
 
 
 def clear_run_files(out: Path) -> None:
@@ -145,8 +176,9 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
 
     started = time.perf_counter()
     polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale)
-    pose = object_pose(scenario, polyhedron)
-    polyhedron = polyhedron.with_support_faces(support_faces_at(polyhedron, pose))
+    pose = object_pose(scenario, polyhedron)  # an explicit pose is checked against the table
+    support = support_faces_at(polyhedron, pose, tolerance=TABLE_TOLERANCE)
+    polyhedron = polyhedron.with_support_faces(support)
     mass = scenario.mass
     if mass is None:  # checked before the output exists, as the scenario's own mass is
         volume = polyhedron.mesh.volume

@@ -190,3 +190,37 @@ def test_a_run_removes_the_previous_runs_files_and_nothing_else(tmp_path, capsys
     assert main(["run", str(ROOT / "scenarios" / "too_heavy.toml"), "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "grasp.png is a directory" in err
+
+
+@pytest.mark.parametrize(
+    ("pose", "message"),
+    [
+        # 10 s of IK, then a 3 KB "unreachable" reason
+        ("[0, 0, -0.1, 0, 0, 0]", "lowest point 100.0 mm below the table z = 0"),
+        # it fell in the settle and was reported "dropped"
+        ("[0, 0, 0.05, 0, 0, 0]", "lowest point 50.0 mm above the table z = 0"),
+        # R = Rz(yaw) Ry(pitch) Rx(roll): pitched 90 deg the box's 5 cm half-length is vertical
+        ("[0, 0, 0.03, 0, 1.5707963267948966, 0]", "lowest point 20.0 mm below the table"),
+    ],
+)
+def test_a_pose_off_the_table_exits_2_before_any_work(tmp_path, capsys, pose, message):
+    path = _short(tmp_path, "box.obj", extra=f"pose = {pose}\n")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1
+    assert f"scenario key 'object.pose': puts the object's {message}" in captured.err
+    assert not out.exists()
+
+
+def test_a_pose_within_a_millimetre_of_the_table_is_taken_with_its_support_face(tmp_path):
+    from executor.run import TABLE_TOLERANCE, object_pose, support_faces_at
+    from executor.scenario import load_scenario
+    from fcgrasp.loading import load_polyhedron
+
+    polyhedron = load_polyhedron(OBJECTS / "box.obj")  # 10 x 6 x 4 cm, z from 0 to 0.04
+    for pose in ("[0.1, 0, 0.0008, 0, 0, 0.3]", "[0, 0, 0.0498, 0, 1.5707963267948966, 0]"):
+        scenario = load_scenario(_short(tmp_path, "box.obj", extra=f"pose = {pose}\n"))
+        placed = object_pose(scenario, polyhedron)
+        (face,) = support_faces_at(polyhedron, placed, tolerance=TABLE_TOLERANCE)
+        assert (placed[:3, :3] @ polyhedron.faces[face].normal)[2] == pytest.approx(1.0)
