@@ -170,12 +170,16 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     from executor.sim_types import GraspToExecute
     from executor.simulation import simulate
     from executor.torques import grasp_torques
+    from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
     from fcgrasp.report import plan_document
 
     started = time.perf_counter()
-    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale)
+    angle = (
+        DEFAULT_ANGLE_TOLERANCE if scenario.angle_tolerance is None else scenario.angle_tolerance
+    )
+    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
     pose = object_pose(scenario, polyhedron)  # an explicit pose is checked against the table
     support = support_faces_at(polyhedron, pose, tolerance=TABLE_TOLERANCE)
     polyhedron = polyhedron.with_support_faces(support)

@@ -45,6 +45,7 @@ _SCHEMA: dict[str, dict[str, tuple]] = {
         "mass": _NUMBER,
         "mu": _NUMBER,
         "pose": (str, list),
+        "angle_tolerance": _NUMBER,
     },
     "planner": {"top_k": (int,), "security_distance": _NUMBER},
     "hand": {"urdf": (str,), "f_min": _NUMBER, "f_max": _NUMBER},
@@ -63,7 +64,10 @@ _DISTURBANCE = {"force": (list,), "torque": (list,), "start": _NUMBER, "duration
 
 @dataclass(frozen=True)
 class Scenario:
-    """A parsed scenario: SI units, paths resolved; ``mass`` None = volume x 700 kg/m³."""
+    """A parsed scenario: SI units, paths resolved; ``mass`` None = volume x 700 kg/m³.
+
+    ``angle_tolerance`` is in radians (the file gives degrees); None = the loader's default.
+    """
 
     path: Path
     name: str
@@ -72,6 +76,7 @@ class Scenario:
     mass: float | None
     mu: float
     pose: tuple[float, ...] | None
+    angle_tolerance: float | None
     top_k: int
     security_distance: float
     urdf: Path | None
@@ -156,6 +161,15 @@ def _mu(value: float) -> float:
         return check_mu(value)
     except InputError as error:
         raise InputError(f"scenario key 'object.mu': {error}") from None
+
+
+def _angle_tolerance(degrees: float) -> float:
+    """Degrees in [0, 90) as ``fcgrasp plan --angle-tolerance`` takes them, to radians."""
+    if not (math.isfinite(degrees) and 0 <= degrees < 90):
+        raise InputError(
+            f"scenario key 'object.angle_tolerance': expected degrees in [0, 90), got {degrees!r}"
+        )
+    return math.radians(degrees)
 
 
 def _mass(value: float) -> float:
@@ -320,6 +334,9 @@ def load_scenario(path: str | Path) -> Scenario:
         mass=None if mass is None else _mass(mass),
         mu=_mu(obj.get("mu", DEFAULT_MU)),
         pose=pose,
+        angle_tolerance=(
+            None if "angle_tolerance" not in obj else _angle_tolerance(obj["angle_tolerance"])
+        ),
         top_k=int(top_k),
         security_distance=_positive(
             "planner.security_distance",

@@ -224,3 +224,21 @@ def test_a_pose_within_a_millimetre_of_the_table_is_taken_with_its_support_face(
         placed = object_pose(scenario, polyhedron)
         (face,) = support_faces_at(polyhedron, placed, tolerance=TABLE_TOLERANCE)
         assert (placed[:3, :3] @ polyhedron.faces[face].normal)[2] == pytest.approx(1.0)
+
+
+def test_the_scenarios_angle_tolerance_reaches_the_mesh_loader(tmp_path, monkeypatch):
+    import fcgrasp.loading
+    from fcgrasp.errors import InputError
+    from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
+
+    seen = []
+
+    def loader(path, scale=1.0, angle_tolerance=None):
+        seen.append(angle_tolerance)
+        raise InputError("stop here")
+
+    monkeypatch.setattr(fcgrasp.loading, "load_polyhedron", loader)
+    for extra in ("angle_tolerance = 5\n", ""):
+        path = _short(tmp_path, "box.obj", extra=extra)
+        assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert seen == [pytest.approx(np.radians(5.0)), DEFAULT_ANGLE_TOLERANCE]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -231,3 +232,14 @@ def test_a_bad_mu_names_its_key_once(tmp_path):
         with pytest.raises(InputError) as caught:
             load_scenario(_write(tmp_path, f"[object]\n{MESH}\nmu = {value}\n"))
         assert str(caught.value).count("object.mu") == 1, caught.value
+
+
+def test_angle_tolerance_is_in_degrees_like_the_plan_option(tmp_path):
+    scenario = load_scenario(_write(tmp_path, f"[object]\n{MESH}\nangle_tolerance = 5\n"))
+    assert scenario.angle_tolerance == pytest.approx(math.radians(5.0))
+    assert load_scenario(_write(tmp_path, f"[object]\n{MESH}\n")).angle_tolerance is None
+    zero = load_scenario(_write(tmp_path, f"[object]\n{MESH}\nangle_tolerance = 0\n"))
+    assert zero.angle_tolerance == 0.0
+    for value in ("90", "-1", "nan", "'5'"):
+        with pytest.raises(InputError, match=r"'object\.angle_tolerance'"):
+            load_scenario(_write(tmp_path, f"[object]\n{MESH}\nangle_tolerance = {value}\n"))
