@@ -145,7 +145,10 @@ class ForceSolution:
         return np.array([finger.force for finger in self.fingers]).reshape(-1, 3)
 
     def as_dict(self) -> dict:
-        """The JSON document of issue 6 (without "schema", which print_json adds)."""
+        """The JSON document of issue 6 (without "schema", which print_json adds).
+
+        An infinite ``f_max`` (no limit on that finger's normal force) is null.
+        """
         problem = self.problem
         return {
             "status": self.status,
@@ -161,7 +164,7 @@ class ForceSolution:
             "margin_target": self.margin_target,
             "margin_used": self.margin_used,
             "f_min": problem.f_min,
-            "f_max": problem.f_max,
+            "f_max": [float(v) if np.isfinite(v) else None for v in problem.f_max],
             "fingers": [finger.as_dict() for finger in self.fingers],
             "residual": self.residual,
         }

@@ -27,8 +27,13 @@ def to_jsonable(value):
 
 
 def print_json(document: dict) -> None:
-    """Print a JSON document with the schema version first."""
-    write_stdout(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+    """Print a JSON document with the schema version first.
+
+    NaN and infinities are not JSON: a document holding one is a bug of its
+    writer (give null for "none" or "no limit") and raises ValueError here.
+    """
+    document = {"schema": SCHEMA, **to_jsonable(document)}
+    write_stdout(json.dumps(document, indent=2, allow_nan=False) + "\n")
 
 
 def write_stdout(text: str) -> None:

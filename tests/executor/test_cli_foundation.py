@@ -348,3 +348,13 @@ def test_print_json_retries_a_short_write_until_the_pipe_fails(monkeypatch):
     with pytest.raises(BrokenPipeError):
         print_json({"values": list(range(10_000))})
     assert pipe.taken.startswith(b'{\n  "schema": 1')
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf")])
+def test_print_json_refuses_what_json_cannot_hold(value, capsys):
+    # json.dumps writes NaN and Infinity by default: output no JSON parser has to accept.
+    from executor.cli.output import print_json
+
+    with pytest.raises(ValueError, match="not JSON compliant"):
+        print_json({"f_max": [20.0, value]})
+    assert capsys.readouterr().out == ""

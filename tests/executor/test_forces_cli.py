@@ -65,6 +65,24 @@ def test_wrench_and_capacity_and_plot(tmp_path, capsys):
     assert plot.read_bytes()[:4] == b"\x89PNG"
 
 
+def strict_json(text: str):
+    """json.loads refusing NaN and Infinity, which Python writes and reads but JSON lacks."""
+
+    def refuse(name):
+        raise ValueError(f"{name} is not JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_f_max_inf_is_no_limit_and_null_in_json(tmp_path, capsys):
+    # docs/forces.md: f_max = inf is "no limit"; it was printed as Infinity, which is not JSON.
+    argv = ["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "inf"]
+    assert main([*argv, "--capacity", "--directions", "8", "--json"]) == 0
+    document = strict_json(capsys.readouterr().out)
+    assert document["f_max"] == [None, None, None] and document["f_min"] == [0.5, 0.5, 0.5]
+    assert document["capacity"]["min_force"] is None  # unbounded: no finite force breaks it
+
+
 def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
     code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "1"])
     out = capsys.readouterr().out
