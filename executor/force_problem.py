@@ -183,6 +183,22 @@ def _validate(problem: ForceProblem, k: int, values: dict) -> None:
     if f_min is None or f_max is None:
         raise InputError(f"f_min and f_max must be one number or one per finger ({k})")
     if (f_min < 0).any():
-        raise InputError(f"f_min must be >= 0 N, got {f_min.tolist()}")
-    if (f_max < f_min).any() or (f_max <= 0).any():
-        raise InputError(f"f_max must be positive and >= f_min, got {f_max.tolist()}")
+        raise InputError(f"f_min must be >= 0 N, got {_newtons(f_min)}")
+    if (f_max <= 0).any():
+        raise InputError(f"f_max must be positive, got {_newtons(f_max)}")
+    over = np.flatnonzero(f_min > f_max)
+    if over.size and np.ptp(f_min) == 0 and np.ptp(f_max) == 0:
+        raise InputError(f"f_min {f_min[0]:g} N exceeds f_max {f_max[0]:g} N")
+    if over.size:
+        fingers = ", ".join(
+            f"finger {problem.fingers[i]}: f_min {f_min[i]:g} N > f_max {f_max[i]:g} N"
+            for i in over
+        )
+        raise InputError(f"f_min exceeds f_max ({fingers})")
+
+
+def _newtons(values: np.ndarray) -> str:
+    """Per-finger forces as one number when all are equal ("20 N"), else a list."""
+    if np.ptp(values) == 0:
+        return f"{values[0]:g} N"
+    return "[" + ", ".join(f"{v:g}" for v in values) + "] N"

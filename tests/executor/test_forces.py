@@ -221,6 +221,22 @@ def test_bad_input_raises_input_error(changes):
         ForceProblem(**{**base, "mu": 0.5, "mass": 0.2, **changes})
 
 
+@pytest.mark.parametrize(
+    ("f_min", "f_max", "message"),
+    [
+        (30.0, 20.0, "f_min 30 N exceeds f_max 20 N"),
+        ([0.5, 30.0, 0.5], 20.0, "f_min exceeds f_max (finger 2: f_min 30 N > f_max 20 N)"),
+        (0.5, [20.0, 0.0, 20.0], "f_max must be positive, got [20, 0, 20] N"),
+    ],
+)
+def test_force_limit_errors_name_both_limits(f_min, f_max, message):
+    # "f_max must be positive and >= f_min, got [20.0, 20.0, 20.0]" blamed f_max for an f_min
+    # too high and left f_min out.
+    with pytest.raises(InputError) as raised:
+        cube_problem(f_min=f_min, f_max=f_max)
+    assert str(raised.value) == message
+
+
 def test_unknown_solver_is_input_error():
     with pytest.raises(InputError, match="not installed"):
         solve_forces(cube_problem(), solver="no-such-solver")

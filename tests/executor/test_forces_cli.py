@@ -108,7 +108,10 @@ def test_text_table_lists_the_fingers(tmp_path, capsys):
         ({"object": {}}, [], "missing key 'center_of_mass'"),
         ({"schema": 2}, [], "plan.json: unsupported schema 2, expected 1"),
         ({"schema": None}, [], "unsupported schema null"),
-        ({}, ["--f-min", "5", "--f-max", "2"], "f_max must be"),
+        ({}, ["--f-min", "5", "--f-max", "2"], "f_min 5 N exceeds f_max 2 N"),
+        # Against the default f_max: the message blamed f_max and gave only its values.
+        ({}, ["--f-min", "30"], "fcgrasp: error: f_min 30 N exceeds f_max 20 N\n"),
+        ({}, ["--f-max", "-1"], "f_max must be positive, got -1 N"),
         ({}, ["--solver", "nope"], "not installed"),
         ({}, ["--directions", "2", "--capacity"], "--directions"),
         # JSON numbers only: "0.5" and true were converted to 0.5 and 1.0.
