@@ -47,6 +47,9 @@ OSQP_SETTINGS = {
 """Tight tolerances and polishing: the polished solution is exact on its active set."""
 FEASIBILITY_TOLERANCE = 1e-6
 """N: largest violation of a planned constraint accepted from a solver."""
+SOLVER_DUST = 1e-9
+"""N: forces and margins smaller than this are rounding left by the solver, not a push. A
+finger whose normal force is below it does not press (``f_min`` 0): its margin ratio is None."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,7 +101,10 @@ class FingerForce:
     margin_ratio: float | None
 
     def as_dict(self) -> dict:
-        """JSON fields; ``frame`` rows are t1, t2, n; margin = μ f_n − |f_t| (N)."""
+        """JSON fields; ``frame`` rows are t1, t2, n; margin = μ f_n − |f_t| (N).
+
+        ``margin_ratio`` = margin / (μ f_n), None when the finger does not press (f_n = 0).
+        """
         return {
             "finger": self.finger,
             "point": self.point,
@@ -326,7 +332,7 @@ def _positive(problem, reduced, forces, solver, status, margin, elapsed) -> Forc
             f_tangential=float(f_tangential[i]),
             margin=float(margins[i]),
             margin_ratio=float(margins[i] / (problem.mu * f_normal[i]))
-            if f_normal[i] > 1e-12
+            if f_normal[i] >= SOLVER_DUST
             else None,
         )
         for i in range(problem.count)

@@ -18,6 +18,8 @@ from executor.cli.output import format_table, print_json
 from executor.json_fields import JsonFields
 from executor.plan_file import FINGERS, grasp_contacts
 
+NOT_PRESSING = "n/a (f_n = 0)"
+"""The ratio cell of a finger that does not press: margin / (mu f_n) has no value."""
 MIN_DIRECTIONS, MAX_DIRECTIONS = 4, 4096
 """Capacity directions: one LP each (~6 ms), so 4096 take ~25 s."""
 
@@ -148,7 +150,11 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
     )
     headers = ["finger", "force [N]", "f_n [N]", "|f_t| [N]", "margin [N]", "ratio"]
     rows = [
-        [f.finger, _clean(f.force), f.f_normal, _clean(f.f_tangential), f.margin, f.margin_ratio]
+        [
+            f.finger,
+            *(_clean(value) for value in (f.force, f.f_normal, f.f_tangential, f.margin)),
+            NOT_PRESSING if f.margin_ratio is None else f.margin_ratio,
+        ]
         for f in solution.fingers
     ]
     print(format_table(headers, rows))
@@ -164,8 +170,10 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
 
 
 def _clean(value):
-    """Round solver dust (|x| < 1e-9 N) to zero for the text table."""
+    """Round solver dust (|x| < SOLVER_DUST, 1e-9 N) to zero for the text table."""
     import numpy as np
 
-    cleaned = np.where(np.abs(value) < 1e-9, 0.0, value)
+    from executor.forces import SOLVER_DUST
+
+    cleaned = np.where(np.abs(value) < SOLVER_DUST, 0.0, value)
     return cleaned if cleaned.ndim else float(cleaned)

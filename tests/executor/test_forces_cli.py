@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -99,6 +100,16 @@ def test_text_table_lists_the_fingers(tmp_path, capsys):
     out = capsys.readouterr().out
     assert code == 0 and out.startswith("optimal (daqp")
     assert out.count("\n") == 6  # summary, header, rule, three fingers
+
+
+def test_text_table_of_a_finger_that_does_not_press(tmp_path, capsys):
+    # With --f-min 0 the thumb carries nothing: its row read "7.479e-17 ... -4.255e-17  None".
+    code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-min", "0"])
+    table = capsys.readouterr().out.splitlines()[1:]
+    assert code == 0 and re.split(r"\s{2,}", table[-1]) == [
+        "3", "[0, 0, 0]", "0", "0", "0", "n/a (f_n = 0)",
+    ]  # fmt: skip
+    assert not any("None" in line or "e-" in line for line in table)
 
 
 @pytest.mark.parametrize(
