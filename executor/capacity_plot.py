@@ -1,4 +1,4 @@
-"""A PNG picture of a grasp's capacity: the force and torque capacity surfaces.
+"""A picture of a grasp's capacity (PNG, JPEG, PDF or SVG): the force and torque surfaces.
 
 Each direction d of the Fibonacci sphere is drawn at s(d)·d, s the capacity
 along d; the points are joined by the sphere's triangulation (the convex hull
@@ -15,13 +15,38 @@ import numpy as np
 from executor.capacity import CapacityResult
 from fcgrasp.errors import InputError
 
+PICTURE_FORMATS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg", ".pdf": "pdf", ".svg": "svg"}
+"""File suffix (any case) -> the matplotlib format written."""
+
+
+def picture_format(path: str | Path) -> str:
+    """The matplotlib format named by the suffix of ``path``; :class:`InputError` for others.
+
+    matplotlib would write PNG into ``p.xyz`` (its default) and its suffixes
+    include raw RGBA and LaTeX code: only pictures are taken.
+    """
+    suffix = Path(path).suffix
+    if suffix.lower() not in PICTURE_FORMATS:
+        what = f"cannot write a {suffix!r} picture" if suffix else "no suffix to name the format"
+        raise InputError(f"{path}: {what}; use {_names()}")
+    return PICTURE_FORMATS[suffix.lower()]
+
+
+def _names() -> str:
+    suffixes = list(PICTURE_FORMATS)
+    return ", ".join(suffixes[:-1]) + " or " + suffixes[-1]
+
 
 def plot_capacity(result: CapacityResult, path: str | Path, title: str | None = None) -> Path:
-    """Write the capacity picture of ``result`` to ``path`` (PNG) and return the path."""
+    """Write the capacity picture of ``result`` to ``path`` and return the path.
+
+    The format follows the suffix: .png, .jpg/.jpeg, .pdf or .svg (:func:`picture_format`).
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from scipy.spatial import ConvexHull
 
+    picture = picture_format(path)
     if not result.holds_load:
         raise InputError("the grasp cannot hold its load: there is no capacity to plot")
     if len(result.directions) < 4:
@@ -48,7 +73,7 @@ def plot_capacity(result: CapacityResult, path: str | Path, title: str | None = 
         fontsize=11,
     )
     path = Path(path)
-    figure.savefig(path, format="png")
+    figure.savefig(path, format=picture)
     return path
 
 

@@ -49,7 +49,9 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--solver", default="osqp", help="qpsolvers solver name (osqp)")
     parser.add_argument("--capacity", action="store_true", help="force-distribution analysis")
     parser.add_argument("--directions", type=int, default=64, help="capacity directions (64)")
-    parser.add_argument("--plot", type=Path, metavar="FILE", help="write the capacity PNG")
+    parser.add_argument(
+        "--plot", type=Path, metavar="FILE", help="write the capacity picture (.png .jpg .pdf .svg)"
+    )
     parser.add_argument("--json", action="store_true", help="print JSON (schema 1)")
     parser.set_defaults(run=run)
 
@@ -112,14 +114,20 @@ def _check_outputs(args: argparse.Namespace) -> None:
             f"--directions must be from {MIN_DIRECTIONS} to {MAX_DIRECTIONS}, got {args.directions}"
         )
     if args.plot is not None:
+        from executor.capacity_plot import picture_format
+
         if args.plot.is_dir():
-            raise InputError(f"--plot {args.plot}: is a directory, expected a PNG file name")
+            raise InputError(f"--plot {args.plot}: is a directory, expected a picture file name")
         if not args.plot.parent.is_dir():
             raise InputError(f"--plot {args.plot}: {args.plot.parent} is not an existing directory")
+        try:
+            picture_format(args.plot)
+        except InputError as error:
+            raise InputError(f"--plot {error}") from None
 
 
 def _plot(capacity, path: Path) -> None:
-    """Write the capacity PNG; an unwritable path is bad input."""
+    """Write the capacity picture (its format from the suffix); an unwritable path is bad input."""
     from executor.capacity_plot import plot_capacity
     from fcgrasp.errors import InputError
 

@@ -175,9 +175,44 @@ def test_malformed_contacts_are_one_line_and_exit_2(tmp_path, capsys, change, me
 def test_plot_into_a_directory_or_a_missing_one_is_exit_2(tmp_path, capsys):
     path = write_plan(tmp_path)
     for plot, message in [
-        (tmp_path, "is a directory, expected a PNG file name"),
+        (tmp_path, "is a directory, expected a picture file name"),
         (tmp_path / "absent" / "c.png", "absent is not an existing directory"),
     ]:
         code = main(["forces", str(path), "--mass", "0.2", "--plot", str(plot)])
         err = capsys.readouterr().err
         assert code == 2 and message in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    ("name", "magic"),
+    [
+        ("c.jpg", b"\xff\xd8\xff"),
+        ("c.JPEG", b"\xff\xd8\xff"),
+        ("c.pdf", b"%PDF"),
+        ("c.svg", b"<?xml"),
+    ],
+)
+def test_plot_format_follows_the_suffix(tmp_path, capsys, name, magic):
+    # A PNG was written into c.jpg whatever the suffix said.
+    plot = tmp_path / name
+    argv = ["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--directions", "8"]
+    assert main([*argv, "--plot", str(plot)]) == 0
+    assert plot.read_bytes().startswith(magic)
+    assert capsys.readouterr().out.endswith(f"plot: {plot}\n")
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("c.xyz", "c.xyz: cannot write a '.xyz' picture; use .png, .jpg, .jpeg, .pdf or .svg"),
+        ("c.raw", "cannot write a '.raw' picture"),  # matplotlib's raw RGBA: no picture
+        ("c", "c: no suffix to name the format; use .png"),
+    ],
+)
+def test_plot_with_another_suffix_is_exit_2_before_solving(tmp_path, capsys, name, message):
+    plot = tmp_path / name
+    code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--plot", str(plot)])
+    captured = capsys.readouterr()
+    assert code == 2 and captured.out == "" and not plot.exists()
+    assert captured.err.startswith("fcgrasp: error: --plot ") and message in captured.err
+    assert captured.err.count("\n") == 1
