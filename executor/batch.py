@@ -57,6 +57,25 @@ def _check_distinct_names(paths: list[str]) -> None:
         seen[stem] = path
 
 
+def _check_some_scenario_loads(paths: list[str]) -> None:
+    """A batch none of whose scenarios loads has nothing to run: bad input, one line.
+
+    When at least one loads, the others become rows with exit 2 (one failure stops nothing).
+    """
+    from executor.scenario import load_scenario
+    from fcgrasp.errors import FcgraspError
+
+    errors = []
+    for path in paths:
+        try:
+            load_scenario(path)
+            return
+        except FcgraspError as error:
+            errors.append(error)
+    more = f" (none of the {len(errors)} scenarios loads)" if len(errors) > 1 else ""
+    raise InputError(f"{errors[0]}{more}")
+
+
 def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=None) -> list[dict]:
     """Run every scenario with ``jobs`` processes; rows in input order, summary.csv in ``out``.
 
@@ -65,6 +84,7 @@ def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=None) -
     progress = sys.stderr if progress is None else progress
     _check_distinct_names(paths)
     out = make_output_dir(out, "output directory")
+    _check_some_scenario_loads(paths)
     rows: dict[str, dict] = {}
     # Never more processes than scenarios: with fork, the pool starts all of them up front.
     with ProcessPoolExecutor(max_workers=max(1, min(jobs, len(paths)))) as pool:

@@ -6,6 +6,8 @@ import csv
 import io
 from pathlib import Path
 
+import pytest
+
 from executor import batch
 from executor.cli import main
 
@@ -58,8 +60,9 @@ def test_batch_starts_no_more_processes_than_scenarios(tmp_path, monkeypatch):
             super().__init__(max_workers=max_workers, **options)
 
     monkeypatch.setattr(batch, "ProcessPoolExecutor", Recording)
+    (tmp_path / "bad.obj").write_text("not a mesh\n")  # loads as a scenario, fails in its run
     bad = tmp_path / "bad.toml"
-    bad.write_text("[object]\nmu = 0.5\n")
+    bad.write_text('[object]\nmesh = "bad.obj"\nmu = 0.5\n')
     rows = batch.run_batch([str(bad)], tmp_path / "out", jobs=1000, progress=io.StringIO())
     assert workers == [1] and rows[0]["exit"] == 2
 
@@ -76,3 +79,22 @@ def test_a_run_that_crashes_is_a_row_with_exit_3_and_its_exception(tmp_path, mon
     assert batch.EXIT_CRASHED == 3 and row["exit"] == batch.EXIT_CRASHED
     assert row["stage"] == "error" and not row["held"]
     assert row["reason"] == "ValueError: min() arg is an empty sequence"
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (None, "bad.toml: no such scenario file"),
+        ("garbage = [", "bad.toml: not valid TOML"),
+        ("[object]\nmu = 0.5\n", "bad.toml: scenario key 'object.mesh' is missing"),
+    ],
+)
+def test_batch_whose_only_scenario_is_bad_exits_2_with_one_line(tmp_path, capsys, text, message):
+    # It ran, printed a table and exited 1, as if a grasp had been tried and not held.
+    bad = tmp_path / "bad.toml"
+    if text is not None:
+        bad.write_text(text)
+    assert main(["batch", str(bad), "--out", str(tmp_path / "out")]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1 and message in captured.err
+    assert not (tmp_path / "out" / "summary.csv").exists()
