@@ -1,11 +1,13 @@
 """``fcgrasp forces PLAN.json --mass KG``: fingertip forces that hold the planned grasp.
 
 Reads a plan (``fcgrasp plan --json``): μ and the centre of mass from it, the
-contacts of its "grasp". Solves the force QP (least squeeze with a friction
-margin, docs/forces.md) in the plan's object frame, gravity along −z unless
-given. ``--capacity`` adds the force-distribution analysis, ``--plot`` writes
-its picture. Exit 0 with forces, 1 when none exist (or the plan has no grasp),
-2 on bad input.
+contacts of its grasp ``--grasp K`` (default 0, the best; the number ``fcgrasp
+reach`` reports). Solves the force QP (least squeeze with a friction margin,
+docs/forces.md) in the plan's object frame, with gravity along the outward
+normal of the plan's support face (the object resting on it, as reach and run
+place it; −z without one) unless ``--gravity`` is given. ``--capacity`` adds
+the force-distribution analysis, ``--plot`` writes its picture. Exit 0 with
+forces, 1 when none exist (or the plan has no grasp), 2 on bad input.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from pathlib import Path
 from executor.cli.common import read_plan
 from executor.cli.output import format_table, print_json
 from executor.json_fields import JsonFields
-from executor.plan_file import FINGERS, grasp_contacts
+from executor.plan_file import FINGERS, grasp_contacts, planned_grasps
 
 NOT_PRESSING = "n/a (f_n = 0)"
 """The ratio cell of a finger that does not press: margin / (mu f_n) has no value."""
@@ -31,6 +33,9 @@ def add_parser(subparsers) -> None:
     parser.add_argument("plan", type=Path, help="plan JSON (fcgrasp plan --json)")
     parser.add_argument("--mass", type=float, required=True, metavar="KG", help="object mass")
     parser.add_argument(
+        "--grasp", type=int, default=0, metavar="K", help="which of the plan's grasps (0: the best)"
+    )
+    parser.add_argument(
         "--wrench",
         type=float,
         nargs=6,
@@ -38,7 +43,11 @@ def add_parser(subparsers) -> None:
         help="external wrench on the object (N, N*m about the centre of mass), besides gravity",
     )
     parser.add_argument(
-        "--gravity", type=float, nargs=3, metavar=("GX", "GY", "GZ"), help="m/s^2 (0 0 -9.81)"
+        "--gravity",
+        type=float,
+        nargs=3,
+        metavar=("GX", "GY", "GZ"),
+        help="m/s^2, object frame (default: 9.81 along the support face's outward normal)",
     )
     parser.add_argument("--f-max", type=float, default=None, metavar="N", help="max normal force")
     parser.add_argument("--f-min", type=float, default=None, metavar="N", help="min normal force")
@@ -56,21 +65,46 @@ def add_parser(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
-def problem_from_plan(document: dict, fields: JsonFields, **overrides):
-    """The :class:`ForceProblem` of a plan's grasp, or None when the plan has no grasp."""
+def problem_from_plan(document: dict, fields: JsonFields, index: int = 0, **overrides):
+    """The :class:`ForceProblem` of a plan's grasp ``index``, or None when it has no grasp."""
     from executor.force_problem import ForceProblem
+    from fcgrasp.errors import InputError
 
     mu = fields.number(fields.field(document, "mu"), "'mu'")
     obj = fields.field(document, "object")
     com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
-    grasp = fields.field(document, "grasp")
-    if grasp is None:
+    grasps = planned_grasps(document, fields)
+    if not grasps:
         return None
-    contacts = grasp_contacts(fields, grasp, "grasp")
+    if not 0 <= index < len(grasps):
+        raise InputError(
+            f"--grasp {index}: the plan has {len(grasps)} grasp(s), numbered 0..{len(grasps) - 1}"
+        )
+    contacts = grasp_contacts(fields, grasps[index], f"grasps[{index}]")
     options = {key: value for key, value in overrides.items() if value is not None}
+    resting = support_gravity(obj, fields)
+    if resting is not None:
+        options.setdefault("gravity", resting)
     return ForceProblem(
         contacts.points, contacts.normals, mu, com, fingers=tuple(FINGERS), **options
     )
+
+
+def support_gravity(obj: dict, fields: JsonFields) -> list[float] | None:
+    """Gravity in the object frame with the object resting on its first support face.
+
+    Resting on a face turns its inward normal n up (fcgrasp.support.pose_on_face),
+    so gravity is -9.81 n; None (the QP's -z) for a plan without support faces.
+    """
+    support = obj.get("support_faces") or []
+    if not support:
+        return None
+    face_id = fields.integer(support[0], "object.support_faces[0]")
+    for k, face in enumerate(fields.objects(obj.get("faces", []), "object.faces")):
+        if face.get("id") == face_id:
+            normal = fields.vector(fields.field(face, "normal", f"object.faces[{k}]"), 3, "normal")
+            return [-9.81 * value for value in normal]
+    raise fields.error("object.support_faces[0]", "the id of one of object.faces", face_id)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -81,6 +115,7 @@ def run(args: argparse.Namespace) -> int:
     problem = problem_from_plan(
         document,
         fields,
+        args.grasp,
         mass=args.mass,
         external_wrench=args.wrench,
         gravity=args.gravity,

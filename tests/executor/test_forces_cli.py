@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,14 +18,17 @@ CONTACTS = [
     {"finger": 3, "face": 2, "point": [0, -A, 0], "normal": [0, 1, 0]},
 ]
 
+OBJECTS = Path(__file__).resolve().parents[2] / "scenarios" / "objects"
+
 
 def write_plan(tmp_path, grasp="default", **changes):
+    grasp = {"contacts": CONTACTS} if grasp == "default" else grasp
     document = {
         "schema": 1,
         "object": {"source": "cube.obj", "scale": 1.0, "center_of_mass": [0, 0, 0]},
         "mu": 0.5,
-        "grasp": {"contacts": CONTACTS} if grasp == "default" else grasp,
-        "grasps": [],
+        "grasp": grasp,
+        "grasps": [] if grasp is None else [grasp],  # as fcgrasp plan writes them
         **changes,
     }
     path = tmp_path / "plan.json"
@@ -129,7 +133,7 @@ def test_text_table_of_a_finger_that_does_not_press(tmp_path, capsys):
         ({"mu": "0.5"}, [], "malformed value: 'mu' must be a number, got \"0.5\""),
         ({"mu": True}, [], "'mu' must be a number, got true"),
         ({"object": {"center_of_mass": [0, 0, "0"]}}, [], "object.center_of_mass must be a"),
-        ({"grasp": [1, 2]}, [], "malformed value: grasp must be a JSON object, got [1, 2]"),
+        ({"grasps": [[1, 2]]}, [], "grasps must be a list of objects, got [[1, 2]]"),
         # Out of the QP's range: OSQP raised (a traceback) on these.
         ({"mu": 1e100}, [], "mu must be a positive number up to 1000, got 1e+100"),
         ({}, ["--mass", "1e300"], "the load (weight and external wrench) reaches 9.81e+300 N"),
@@ -156,11 +160,11 @@ def test_wrong_fingers_and_missing_file_are_exit_2(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        ({"finger": 1.7}, "grasp.contacts[1].finger must be an integer, got 1.7"),
-        ({"finger": "2"}, 'grasp.contacts[1].finger must be an integer, got "2"'),
-        ({"finger": True}, "grasp.contacts[1].finger must be an integer, got true"),
-        ({"point": ["-0.05", 0, 0]}, 'grasp.contacts[1].point must be a number, got "-0.05"'),
-        ({"point": [[0, 0, 0]]}, "grasp.contacts[1].point must be a list of 3 numbers"),
+        ({"finger": 1.7}, "grasps[0].contacts[1].finger must be an integer, got 1.7"),
+        ({"finger": "2"}, 'grasps[0].contacts[1].finger must be an integer, got "2"'),
+        ({"finger": True}, "grasps[0].contacts[1].finger must be an integer, got true"),
+        ({"point": ["-0.05", 0, 0]}, 'grasps[0].contacts[1].point must be a number, got "-0.05"'),
+        ({"point": [[0, 0, 0]]}, "grasps[0].contacts[1].point must be a list of 3 numbers"),
         ({"normal": [1e300, 1e300, 0]}, "a contact normal is too long to normalise"),
     ],
 )
@@ -216,3 +220,36 @@ def test_plot_with_another_suffix_is_exit_2_before_solving(tmp_path, capsys, nam
     assert code == 2 and captured.out == "" and not plot.exists()
     assert captured.err.startswith("fcgrasp: error: --plot ") and message in captured.err
     assert captured.err.count("\n") == 1
+
+
+def _planned(tmp_path, capsys, mesh: str, *extra) -> Path:
+    assert main(["plan", str(OBJECTS / mesh), "--mu", "0.5", "--top", "3", "--json", *extra]) == 0
+    path = tmp_path / "plan.json"
+    path.write_text(capsys.readouterr().out)
+    return path
+
+
+def test_grasp_k_solves_the_plans_kth_grasp(tmp_path, capsys):
+    # forces always solved the plan's best grasp, whichever one reach had found reachable.
+    path = _planned(tmp_path, capsys, "box.obj")
+    plan = json.loads(path.read_text())
+    code, document = run_json(capsys, path, "--mass", 0.2, "--grasp", 1)
+    assert code == 0
+    planned = {c["finger"]: c["point"] for c in plan["grasps"][1]["contacts"]}
+    for finger in document["fingers"]:
+        assert finger["point"] == pytest.approx(planned[finger["finger"]])
+    assert main(["forces", str(path), "--mass", "0.2", "--grasp", "3"]) == 2
+    assert "--grasp 3: the plan has 3 grasp(s), numbered 0..2" in capsys.readouterr().err
+
+
+def test_gravity_follows_the_plans_support_face(tmp_path, capsys):
+    # The wedge planned resting on its slope (face 1), as its scenario's "auto" pose puts
+    # it: forces took gravity along the mesh's -z, not the one the run balances.
+    path = _planned(tmp_path, capsys, "wedge.off", "--support-face", "1")
+    plan = json.loads(path.read_text())
+    (slope,) = [face for face in plan["object"]["faces"] if face["id"] == 1]
+    code, document = run_json(capsys, path, "--mass", 0.0672)
+    assert code == 0
+    assert document["gravity"] == pytest.approx([-9.81 * n for n in slope["normal"]])
+    code, given = run_json(capsys, path, "--mass", 0.0672, "--gravity", 0, 0, -9.81)
+    assert given["gravity"] == [0.0, 0.0, -9.81]
