@@ -27,10 +27,11 @@ def summary_line(name: str, outcome) -> str:
     result = outcome.result
     if outcome.held:
         hold = result["phases"]["hold"]
+        rise = hold["object_xyz_end"][2] - result["object_pose"][2][3]  # from its resting pose
         return (
             f"{name}: held (grasp {result['grasp']['index']}, object moved "
-            f"{result['phases']['hold']['relative_to_hand'] * 1e3:.2f} mm in the hand during "
-            f"hold, rose to z = {hold['object_xyz_end'][2]:.3f} m; run "
+            f"{hold['relative_to_hand'] * 1e3:.2f} mm in the hand during hold, "
+            f"{rise * 1e3:.0f} mm above where it rested at the end; run "
             f"{result['timing']['total']:.2f} s)"
         )
     return f"{name}: {outcome.reason}"

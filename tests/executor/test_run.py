@@ -242,3 +242,20 @@ def test_the_scenarios_angle_tolerance_reaches_the_mesh_loader(tmp_path, monkeyp
         path = _short(tmp_path, "box.obj", extra=extra)
         assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
     assert seen == [pytest.approx(np.radians(5.0)), DEFAULT_ANGLE_TOLERANCE]
+
+
+def test_the_summary_gives_the_rise_from_the_resting_pose_not_the_frames_height():
+    # It printed "rose to z = 0.314 m" for a mesh whose origin stood 0.21 m up after a
+    # 0.1 m lift: the height of the mesh frame's origin, not how far the object rose.
+    from executor.cli.run import summary_line
+    from executor.run import RunOutcome
+
+    pose = [[1, 0, 0, 0.5], [0, 1, 0, 0.3], [0, 0, 1, 0.214], [0, 0, 0, 1]]
+    hold = {"relative_to_hand": 0.00011, "object_xyz_end": [0.5, 0.3, 0.314]}
+    result = {"grasp": {"index": 0}, "phases": {"hold": hold}, "object_pose": pose}
+    result["timing"] = {"total": 3.0}
+    line = summary_line("floating", RunOutcome(0, True, None, result))
+    assert line == (
+        "floating: held (grasp 0, object moved 0.11 mm in the hand during hold, "
+        "100 mm above where it rested at the end; run 3.00 s)"
+    )
