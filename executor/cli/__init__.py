@@ -25,6 +25,8 @@ COMMANDS = ("faces", "check", "plan", "forces", "reach", "run", "batch")
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_CLOSED_PIPE = 141
+EXIT_INTERRUPTED = 130
+"""128 + SIGINT, as a shell reports a command stopped by Ctrl-C."""
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -67,6 +69,9 @@ def main(argv: list[str] | None = None) -> int:
         # Python would flush stdout again at exit and fail once more: point it at /dev/null.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_CLOSED_PIPE
+    except KeyboardInterrupt:  # Ctrl-C: the shell's convention, 128 + SIGINT, and no traceback
+        sys.stderr.write("fcgrasp: interrupted\n")
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -358,3 +358,15 @@ def test_print_json_refuses_what_json_cannot_hold(value, capsys):
     with pytest.raises(ValueError, match="not JSON compliant"):
         print_json({"f_max": [20.0, value]})
     assert capsys.readouterr().out == ""
+
+
+def test_ctrl_c_stops_with_one_line_and_130(monkeypatch, capsys):
+    # A KeyboardInterrupt traceback ended a plan or a run stopped with Ctrl-C.
+    import executor.cli.faces as faces_command
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(faces_command, "run", interrupted)
+    assert main(["faces", str(CUBE)]) == 130
+    assert capsys.readouterr().err == "fcgrasp: interrupted\n"
