@@ -96,6 +96,8 @@ def support_gravity(obj: dict, fields: JsonFields) -> list[float] | None:
     Resting on a face turns its inward normal n up (fcgrasp.support.pose_on_face),
     so gravity is -9.81 n; None (the QP's -z) for a plan without support faces.
     """
+    from executor.grasp_map import STANDARD_GRAVITY
+
     support = obj.get("support_faces") or []
     if not support:
         return None
@@ -103,7 +105,7 @@ def support_gravity(obj: dict, fields: JsonFields) -> list[float] | None:
     for k, face in enumerate(fields.objects(obj.get("faces", []), "object.faces")):
         if face.get("id") == face_id:
             normal = fields.vector(fields.field(face, "normal", f"object.faces[{k}]"), 3, "normal")
-            return [-9.81 * value for value in normal]
+            return [abs(STANDARD_GRAVITY[2]) * -value for value in normal]
     raise fields.error("object.support_faces[0]", "the id of one of object.faces", face_id)
 
 
