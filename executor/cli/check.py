@@ -2,12 +2,16 @@
 
 Input: ``{"mu", "center_of_mass", "contacts": [{"point", "normal"}], "torque_scale"?}``
 with inward normals, metres. Without ``torque_scale`` ρ is the largest distance
-from the centre of mass to a contact point. Exit 0 when force-closure, 1 when not.
+from the centre of mass to a contact point. A plan (``fcgrasp plan --json``) is
+taken too: its grasp ``--grasp K`` (default 0) with the plan's μ, centre of mass
+and ρ, so the planner's verdict can be checked again from its file. Exit 0 when
+force-closure, 1 when not.
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -15,14 +19,31 @@ import numpy as np
 from executor.cli.common import read_json
 from executor.cli.output import print_json
 from executor.json_fields import JsonFields
+from executor.plan_file import grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
+
+
+@dataclass(frozen=True)
+class GraspToCheck:
+    """What the closure test takes, and the ε a plan file recorded for it (None otherwise)."""
+
+    mu: float
+    center_of_mass: np.ndarray
+    points: np.ndarray
+    normals: np.ndarray
+    torque_scale: float
+    planned_epsilon: float | None = None
 
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
         "check", help="test given contacts for force closure", description=__doc__
     )
-    parser.add_argument("grasp", type=Path, help="JSON file with mu, center_of_mass, contacts")
+    parser.add_argument(
+        "grasp", type=Path, help="JSON file with mu, center_of_mass, contacts; or a plan"
+    )
+    parser.add_argument("--grasp", dest="index", type=int, default=0, metavar="K",
+                        help="with a plan: which of its grasps (0: the best)")  # fmt: skip
     parser.add_argument("--cone-edges", type=int, default=8, help="friction cone edges m")
     parser.add_argument("--json", action="store_true", help="print JSON (schema 1)")
     parser.set_defaults(run=run)
@@ -31,23 +52,34 @@ def add_parser(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from fcgrasp.closure import check_force_closure
 
-    mu, com, points, normals, scale = read_grasp(args.grasp)
-    result = check_force_closure(points, normals, mu, com, scale, args.cone_edges)
+    grasp = read_grasp(args.grasp, args.index)
+    result = check_force_closure(
+        grasp.points, grasp.normals, grasp.mu, grasp.center_of_mass, grasp.torque_scale,
+        args.cone_edges,
+    )  # fmt: skip
     if args.json:
-        print_json(result.as_dict())
+        document = result.as_dict()
+        if grasp.planned_epsilon is not None:  # a plan's grasp: what the plan recorded
+            document["planned_epsilon"] = grasp.planned_epsilon
+        print_json(document)
     else:
         verdict = "force-closure" if result.force_closure else "not force-closure"
+        planned = (
+            "" if grasp.planned_epsilon is None else f"; the plan says {grasp.planned_epsilon:.6g}"
+        )
         print(
             f"{verdict}: epsilon = {result.epsilon:.6g} "
-            f"(m = {result.cone_edges} cone edges, rho = {result.torque_scale:.6g} m)"
+            f"(m = {result.cone_edges} cone edges, rho = {result.torque_scale:.6g} m{planned})"
         )
     return 0 if result.force_closure else 1
 
 
-def read_grasp(path: Path) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, float]:
-    """μ, centre of mass, contact points, normals and ρ of a grasp file (typed, or InputError)."""
+def read_grasp(path: Path, index: int = 0) -> GraspToCheck:
+    """The grasp of a grasp file or of a plan's grasp ``index`` (typed, or InputError)."""
     document = read_json(path)
     fields = JsonFields(path)
+    if isinstance(document, dict) and "object" in document and "contacts" not in document:
+        return _from_plan(document, fields, index)
     fields.schema(document, required=False)
     mu = fields.number(fields.field(document, "mu"), "'mu'")
     com = np.array(fields.vector(fields.field(document, "center_of_mass"), 3, "'center_of_mass'"))
@@ -55,16 +87,39 @@ def read_grasp(path: Path) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, f
     points = _rows(fields, contacts, "point")
     normals = _rows(fields, contacts, "normal")
     if document.get("torque_scale") is not None:
-        return mu, com, points, normals, fields.number(document["torque_scale"], "'torque_scale'")
+        rho = fields.number(document["torque_scale"], "'torque_scale'")
+        return GraspToCheck(mu, com, points, normals, rho)
     if not (len(points) and np.isfinite(points).all() and np.isfinite(com).all()):
-        return mu, com, points, normals, 1.0  # check_force_closure says what is wrong
+        return GraspToCheck(mu, com, points, normals, 1.0)  # the closure test says what is wrong
     rho = float(np.linalg.norm(points - com, axis=1).max())
     if not (np.isfinite(rho) and rho > 0):
         raise InputError(
             f"{path}: no torque_scale given and rho, the largest distance from the centre of "
             f"mass to a contact, is {rho:g}"
         )
-    return mu, com, points, normals, rho
+    return GraspToCheck(mu, com, points, normals, rho)
+
+
+def _from_plan(document: dict, fields: JsonFields, index: int) -> GraspToCheck:
+    """A plan's grasp ``index`` with the plan's μ, centre of mass and recorded ρ and ε."""
+    fields.schema(document)
+    mu = fields.number(fields.field(document, "mu"), "'mu'")
+    obj = fields.field(document, "object")
+    com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
+    grasps = planned_grasps(document, fields)
+    if not 0 <= index < len(grasps):
+        raise InputError(
+            f"{fields.source}: --grasp {index}: the plan has {len(grasps)} grasp(s)"
+            + (f", numbered 0..{len(grasps) - 1}" if grasps else "")
+        )
+    grasp = grasps[index]
+    key = f"grasps[{index}]"
+    contacts = grasp_contacts(fields, grasp, key)
+    closure = fields.field(grasp, "closure", key)
+    rho = fields.number(fields.field(closure, "torque_scale", f"{key}.closure"), "torque_scale")
+    epsilon = fields.number(fields.field(grasp, "epsilon", key), f"{key}.epsilon")
+    points, normals = np.array(contacts.points), np.array(contacts.normals)
+    return GraspToCheck(mu, np.array(com), points, normals, rho, epsilon)
 
 
 def _rows(fields: JsonFields, contacts: list[dict], key: str) -> np.ndarray:

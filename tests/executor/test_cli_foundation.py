@@ -370,3 +370,20 @@ def test_ctrl_c_stops_with_one_line_and_130(monkeypatch, capsys):
     monkeypatch.setattr(faces_command, "run", interrupted)
     assert main(["faces", str(CUBE)]) == 130
     assert capsys.readouterr().err == "fcgrasp: interrupted\n"
+
+
+def test_check_reads_a_plan_and_finds_its_epsilon_again(tmp_path, capsys):
+    # check took only hand-written grasp files ("missing key 'center_of_mass'" on a plan).
+    assert main(["plan", str(CUBE), "--mu", "0.5", "--top", "2", "--json"]) == 0
+    plan_path = tmp_path / "plan.json"
+    plan_path.write_text(capsys.readouterr().out)
+    plan = json.loads(plan_path.read_text())
+    for k in (0, 1):
+        code, out, _ = run(["check", plan_path, "--grasp", str(k), "--json"], capsys)
+        document = json.loads(out)
+        assert code == 0 and document["force_closure"] is True
+        assert document["epsilon"] == pytest.approx(plan["grasps"][k]["epsilon"], rel=1e-9)
+        assert document["planned_epsilon"] == plan["grasps"][k]["epsilon"]
+        assert document["closure"]["torque_scale"] == plan["grasps"][k]["closure"]["torque_scale"]
+    code, _, err = run(["check", plan_path, "--grasp", "2"], capsys)
+    assert code == 2 and "--grasp 2: the plan has 2 grasp(s), numbered 0..1" in err
