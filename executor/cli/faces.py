@@ -30,6 +30,7 @@ def run(args: argparse.Namespace) -> int:
                         "centroid": face.centroid,
                         "area": face.area,
                         "vertices": face.vertices,
+                        "holes": list(face.holes),
                     }
                     for face in polyhedron.faces
                 ],

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
 
 from executor.cli import main
 
@@ -84,7 +85,8 @@ def test_faces_json_schema_1(capsys):
     assert document["source"] == str(OBJECTS / "wedge.off")
     assert len(document["faces"]) == 5
     for index, face in enumerate(document["faces"]):
-        assert list(face) == ["id", "normal", "centroid", "area", "vertices"]
+        assert list(face) == ["id", "normal", "centroid", "area", "vertices", "holes"]
+        assert face["holes"] == []
         assert face["id"] == index
         assert np.linalg.norm(face["normal"]) == pytest.approx(1.0)
         assert all(len(vertex) == 3 for vertex in face["vertices"])
@@ -387,3 +389,26 @@ def test_check_reads_a_plan_and_finds_its_epsilon_again(tmp_path, capsys):
         assert document["closure"]["torque_scale"] == plan["grasps"][k]["closure"]["torque_scale"]
     code, _, err = run(["check", plan_path, "--grasp", "2"], capsys)
     assert code == 2 and "--grasp 2: the plan has 2 grasp(s), numbered 0..1" in err
+
+
+def test_faces_json_gives_a_cap_with_a_hole_its_hole(tmp_path, capsys):
+    # The square tube's caps came out as full squares: the JSON had no holes.
+    from shapely.geometry import Polygon
+
+    ring = Polygon(
+        [(-0.02, -0.02), (0.02, -0.02), (0.02, 0.02), (-0.02, 0.02)],
+        [[(-0.01, -0.01), (0.01, -0.01), (0.01, 0.01), (-0.01, 0.01)]],
+    )
+    tube = trimesh.creation.extrude_polygon(ring, 0.03)
+    path = tmp_path / "tube.stl"
+    tube.export(path)
+    code, out, _ = run(["faces", path, "--json"], capsys)
+    assert code == 0
+    caps = [f for f in json.loads(out)["faces"] if abs(f["normal"][2]) > 0.99]
+    assert len(caps) == 2
+    for cap in caps:
+        (hole,) = cap["holes"]
+        assert cap["area"] == pytest.approx(0.04**2 - 0.02**2)
+        assert {tuple(np.round(point[:2], 6)) for point in hole} == {
+            (-0.01, -0.01), (0.01, -0.01), (0.01, 0.01), (-0.01, 0.01)
+        }  # fmt: skip
