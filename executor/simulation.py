@@ -60,6 +60,7 @@ class _Run:
     """One simulation: the PyBullet client, the bodies and the per-step bookkeeping."""
 
     def __init__(self, hand: Hand, grasp: GraspToExecute, settings: SimSettings, out_dir, cache):
+        self.disturbance_steps = disturbance_steps(settings)  # InputError before PyBullet starts
         with redirected_output(Path(os.devnull)):  # its "pybullet build time" line
             import pybullet as p
 
@@ -105,7 +106,6 @@ class _Run:
         self.touched: dict[str, dict] = {}
         self.phase = "settle"
         self.last_torques = np.zeros(9)
-        self.disturbance_steps = disturbance_steps(settings)
 
     # -- state ------------------------------------------------------------------
     def object_pose(self) -> np.ndarray:
@@ -212,7 +212,6 @@ def simulate(
     settings = SimSettings() if settings is None else settings
     cache = Path(cache_dir) if cache_dir is not None else Path.home() / ".cache" / "fcgrasp"
     started = time.perf_counter()
-    disturbance_steps(settings)  # InputError before PyBullet starts
     run = _Run(hand, grasp, settings, out_dir, cache)
     dt = settings.time_step
     phases, walls = {}, {}
