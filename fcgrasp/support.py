@@ -81,11 +81,7 @@ def stable_resting_rotation(polyhedron: Polyhedron) -> np.ndarray:
 
 def resting_pose(polyhedron: Polyhedron) -> np.ndarray:
     """A 4x4 transform putting the object on its most stable facet, resting on z = 0."""
-    rotation = stable_resting_rotation(polyhedron)
-    transform = np.eye(4)
-    transform[:3, :3] = rotation
-    transform[2, 3] = -float((polyhedron.vertices @ rotation.T)[:, 2].min())
-    return transform
+    return _on_table(polyhedron, stable_resting_rotation(polyhedron))
 
 
 def pose_on_face(polyhedron: Polyhedron, face_id: int) -> np.ndarray:
@@ -99,7 +95,11 @@ def pose_on_face(polyhedron: Polyhedron, face_id: int) -> np.ndarray:
     normal = polyhedron.faces[face_id].normal
     up = np.array([0.0, 0.0, 1.0])
     flat = normal @ up > np.cos(TABLE_NORMAL_TOLERANCE)
-    rotation = np.eye(3) if flat else _rotation_taking(normal, up)
+    return _on_table(polyhedron, np.eye(3) if flat else _rotation_taking(normal, up))
+
+
+def _on_table(polyhedron: Polyhedron, rotation: np.ndarray) -> np.ndarray:
+    """The 4x4 transform of ``rotation`` that puts the object's lowest point on z = 0."""
     transform = np.eye(4)
     transform[:3, :3] = rotation
     transform[2, 3] = -float((polyhedron.vertices @ rotation.T)[:, 2].min())
