@@ -30,6 +30,16 @@ def planned_grasps(document: dict, fields: JsonFields) -> list[dict]:
     return fields.objects(grasps, "grasps")
 
 
+def grasp_at(grasps: list[dict], index: int, fields: JsonFields) -> dict:
+    """Grasp ``index`` (``--grasp K``) of :func:`planned_grasps`; InputError when out of range."""
+    if not 0 <= index < len(grasps):
+        numbered = f", numbered 0..{len(grasps) - 1}" if grasps else ""
+        raise InputError(
+            f"{fields.source}: --grasp {index}: the plan has {len(grasps)} grasp(s){numbered}"
+        )
+    return grasps[index]
+
+
 def grasp_contacts(fields: JsonFields, grasp, key: str) -> PlannedContacts:
     """The contacts of ``grasp`` (at ``key`` in the document), in finger order 1, 2, 3."""
     contacts = fields.objects(fields.field(grasp, "contacts", key), f"{key}.contacts")

@@ -19,7 +19,7 @@ import numpy as np
 from executor.cli.common import read_json
 from executor.cli.output import print_json
 from executor.json_fields import JsonFields
-from executor.plan_file import grasp_contacts, planned_grasps
+from executor.plan_file import grasp_at, grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
 
 
@@ -106,13 +106,7 @@ def _from_plan(document: dict, fields: JsonFields, index: int) -> GraspToCheck:
     mu = fields.number(fields.field(document, "mu"), "'mu'")
     obj = fields.field(document, "object")
     com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
-    grasps = planned_grasps(document, fields)
-    if not 0 <= index < len(grasps):
-        raise InputError(
-            f"{fields.source}: --grasp {index}: the plan has {len(grasps)} grasp(s)"
-            + (f", numbered 0..{len(grasps) - 1}" if grasps else "")
-        )
-    grasp = grasps[index]
+    grasp = grasp_at(planned_grasps(document, fields), index, fields)
     key = f"grasps[{index}]"
     contacts = grasp_contacts(fields, grasp, key)
     closure = fields.field(grasp, "closure", key)

@@ -18,7 +18,7 @@ from pathlib import Path
 from executor.cli.common import read_plan
 from executor.cli.output import format_table, print_json
 from executor.json_fields import JsonFields
-from executor.plan_file import FINGERS, grasp_contacts, planned_grasps
+from executor.plan_file import FINGERS, grasp_at, grasp_contacts, planned_grasps
 
 NOT_PRESSING = "n/a (f_n = 0)"
 """The ratio cell of a finger that does not press: margin / (mu f_n) has no value."""
@@ -68,7 +68,6 @@ def add_parser(subparsers) -> None:
 def problem_from_plan(document: dict, fields: JsonFields, index: int = 0, **overrides):
     """The :class:`ForceProblem` of a plan's grasp ``index``, or None when it has no grasp."""
     from executor.force_problem import ForceProblem
-    from fcgrasp.errors import InputError
 
     mu = fields.number(fields.field(document, "mu"), "'mu'")
     obj = fields.field(document, "object")
@@ -76,11 +75,7 @@ def problem_from_plan(document: dict, fields: JsonFields, index: int = 0, **over
     grasps = planned_grasps(document, fields)
     if not grasps:
         return None
-    if not 0 <= index < len(grasps):
-        raise InputError(
-            f"--grasp {index}: the plan has {len(grasps)} grasp(s), numbered 0..{len(grasps) - 1}"
-        )
-    contacts = grasp_contacts(fields, grasps[index], f"grasps[{index}]")
+    contacts = grasp_contacts(fields, grasp_at(grasps, index, fields), f"grasps[{index}]")
     options = {key: value for key, value in overrides.items() if value is not None}
     resting = support_gravity(obj, fields)
     if resting is not None:
