@@ -9,17 +9,25 @@ or ``"accepted"``.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from fcgrasp import double_parallel, orientation, position
+from fcgrasp.errors import FcgraspWarning
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
 from fcgrasp.tolerances import Tolerances
 
 HALF_SPACE_TOLERANCE = 1e-7
 """A face is in front of a plane when a vertex is this far inside (relative to size)."""
+
+LONG_PLAN_SETS = 10_000
+"""More §3.1 survivors than this take seconds to minutes: warn before §3.2 starts."""
+
+SECONDS_PER_SET = 1e-3
+"""The order of the §3.2 + §3.3 time of one set (0.6-1.1 ms, docs/planner-benchmarks.md)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,6 +67,8 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
     tol = Tolerances.for_size(size)
     front = orientation.in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
     chosen = orientation.select_by_orientation(faces, mu, front)
+    if len(chosen.thumb) > LONG_PLAN_SETS:
+        warnings.warn(_long_plan_message(len(chosen.thumb), len(faces)), FcgraspWarning, 2)
     order = np.lexsort((chosen.finger2, chosen.finger1, chosen.thumb))
     sets = []
     for index in order:
@@ -70,6 +80,17 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
         kind = orientation.TYPE_NAMES[chosen.kind[index]]
         sets.append(_position_stage(trio, kind, float(chosen.phi[index]), polyhedron, tol))
     return sets
+
+
+def _long_plan_message(sets: int, faces: int) -> str:
+    """The warning before a plan whose §3.2-§3.3 work grows as the cube of the faces."""
+    minutes = sets * SECONDS_PER_SET / 60
+    duration = f"about {minutes:.0f} minutes" if minutes >= 2 else "a minute or more"
+    return (
+        f"{sets:,} face sets of {faces} contactable faces pass the orientation test (§3.1); "
+        f"at about a millisecond each for their position test and quality, this plan may "
+        f"take {duration}: merge near-coplanar triangles (angle tolerance) or simplify the mesh"
+    )
 
 
 def _position_stage(trio, kind: str, phi: float, polyhedron: Polyhedron, tol) -> FaceSet:

@@ -49,18 +49,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, *_details) -> None:
+    """Print the project's warnings as they happen, one line each (a long plan warns first)."""
+    if issubclass(category, FcgraspWarning):
+        sys.stderr.write(f"fcgrasp: warning: {message}\n")
+        sys.stderr.flush()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     args = build_parser().parse_args(argv)
     try:
-        with warnings.catch_warnings(record=True) as caught:
+        with warnings.catch_warnings():
             warnings.simplefilter("always")
+            warnings.showwarning = _show_warning
             code = args.run(args)
             # Text still in the buffer fails here, not at exit (status 120, "Exception ignored").
             sys.stdout.flush()
-        for warning in caught:
-            if issubclass(warning.category, FcgraspWarning):
-                sys.stderr.write(f"fcgrasp: warning: {warning.message}\n")
         return code
     except FcgraspError as error:
         sys.stderr.write(f"fcgrasp: error: {error}\n")

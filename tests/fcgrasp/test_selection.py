@@ -1,5 +1,7 @@
 """§3.1 and §3.2 on solids whose answers are worked out by hand, invariance, and a property test."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import trimesh
@@ -9,14 +11,17 @@ from lp_margin import closure_margin
 from scipy.optimize import minimize
 
 from executor.cli import main
-from fcgrasp import shapes
+from fcgrasp import selection, shapes
 from fcgrasp.closure import check_force_closure, contact_wrenches
 from fcgrasp.contacts import construct_contacts
+from fcgrasp.errors import FcgraspWarning
 from fcgrasp.grasp_plane import GraspPlaneError, build_grasp_plane
 from fcgrasp.loading import polyhedron_from_arrays
 from fcgrasp.nesting import fingers_nested
 from fcgrasp.selection import object_size, select_face_sets
 from fcgrasp.tolerances import Tolerances
+
+CUBE = Path(__file__).resolve().parents[2] / "scenarios" / "objects" / "cube.stl"
 
 
 def solid(mesh: trimesh.Trimesh, name: str = "test"):
@@ -103,6 +108,21 @@ def test_cli_plan_exits_1_without_a_set(tmp_path, capsys):
     shapes.regular_tetrahedron(0.08).export(path)
     assert main(["plan", str(path), "--mu", "0.30"]) == 1
     assert "no set of faces allows a force-closure grasp with mu = 0.30" in capsys.readouterr().out
+
+
+def test_a_long_plan_is_announced_before_it_starts(monkeypatch, capsys):
+    # The cube at mu = 0.3 has 6 sets of 5 contactable faces (above); with the threshold at 5
+    # the CLI prints the warning (one line) and still plans; at the default it stays silent.
+    cube = shapes.box(0.05, 0.05, 0.05)
+    assert main(["plan", str(CUBE), "--mu", "0.3"]) == 0
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr(selection, "LONG_PLAN_SETS", 5)
+    with pytest.warns(FcgraspWarning, match="6 face sets of 5 contactable faces"):
+        select_face_sets(solid(cube), 0.3)
+    assert main(["plan", str(CUBE), "--mu", "0.3"]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith("fcgrasp: warning: 6 face sets of 5 contactable faces pass")
+    assert err.count("\n") == 1 and "simplify the mesh" in err
 
 
 def test_nested_finger_projections_are_excluded():
