@@ -2,11 +2,14 @@
 
 Two triangles that share an edge belong to the same face when the angle
 between their normals is below a tolerance; a face is a connected component
-of that relation. Everything is vectorised over triangles and edges; only the
-boundary chaining of faces made of several triangles runs in Python.
+of that relation, regrown from seeds where it bends beyond the tolerance.
+Everything is vectorised over triangles and edges; only the regrowing and the
+boundary chaining of faces made of several triangles run in Python.
 """
 
 from __future__ import annotations
+
+from collections import deque
 
 import numpy as np
 import trimesh
@@ -20,16 +23,59 @@ DEFAULT_ANGLE_TOLERANCE = np.radians(0.01)
 
 
 def group_faces(mesh: trimesh.Trimesh, angle_tolerance: float) -> np.ndarray:
-    """Label each triangle with its planar face id, numbered by first triangle index."""
+    """Label each triangle with its planar face id, numbered by first triangle index.
+
+    Adjacent triangles whose normals differ by less than the tolerance are
+    joined. Joining is transitive, so a group can bend far more than the
+    tolerance (a tessellated cylinder's wall joins all the way round); such a
+    group is regrown from seeds (:func:`_regrow`). Every face then keeps its
+    triangles' normals within the tolerance of its first triangle's normal.
+    """
     n = len(mesh.faces)
-    pairs = mesh.face_adjacency
-    coplanar = pairs[mesh.face_adjacency_angles < angle_tolerance]
-    graph = coo_matrix((np.ones(len(coplanar)), (coplanar[:, 0], coplanar[:, 1])), shape=(n, n))
+    normals = np.asarray(mesh.face_normals)
+    joined = mesh.face_adjacency[mesh.face_adjacency_angles < angle_tolerance]
+    graph = coo_matrix((np.ones(len(joined)), (joined[:, 0], joined[:, 1])), shape=(n, n))
     _, labels = connected_components(graph, directed=False)
+    first = np.full(labels.max() + 1, n)
+    np.minimum.at(first, labels, np.arange(n))
+    bent = np.einsum("ij,ij->i", normals, normals[first[labels]]) <= np.cos(angle_tolerance)
+    if bent.any():
+        labels = _regrow(labels, np.isin(labels, labels[bent]), joined, normals, angle_tolerance)
     _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
     rank = np.empty(len(first), dtype=int)
     rank[np.argsort(first)] = np.arange(len(first))
     return rank[inverse]
+
+
+def _regrow(labels, regrown, joined, normals, angle_tolerance) -> np.ndarray:
+    """New labels for the ``regrown`` triangles: faces grown from seeds in triangle order.
+
+    A face starts at the lowest-numbered triangle not yet in a face and takes,
+    breadth first across joined edges, every neighbour whose normal is within
+    the tolerance of the seed's.
+    """
+    labels = labels.copy()
+    neighbours: dict[int, list[int]] = {}
+    for a, b in joined[regrown[joined[:, 0]]].tolist():
+        neighbours.setdefault(a, []).append(b)
+        neighbours.setdefault(b, []).append(a)
+    limit = np.cos(angle_tolerance)
+    next_label = int(labels.max()) + 1
+    unassigned = set(np.flatnonzero(regrown).tolist())
+    for seed in sorted(unassigned):
+        if seed not in unassigned:
+            continue
+        unassigned.discard(seed)
+        labels[seed] = next_label
+        queue = deque([seed])
+        while queue:
+            for other in neighbours.get(queue.popleft(), ()):
+                if other in unassigned and normals[other] @ normals[seed] > limit:
+                    unassigned.discard(other)
+                    labels[other] = next_label
+                    queue.append(other)
+        next_label += 1
+    return labels
 
 
 def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:

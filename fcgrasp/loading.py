@@ -25,6 +25,9 @@ FORMATS = ("stl", "obj", "ply", "off")
 MERGE_DIGITS = 9
 """Vertices closer than 10^-9 of the mesh's size are the same vertex."""
 
+BENT_FACE = 2e-3
+"""A face whose corners lie farther than this (of the mesh's size) off its plane is reported."""
+
 SIZE_RANGE = (1e-6, 1e6)
 """Metres: the largest extent of a mesh (after ``scale``) must lie in this range.
 
@@ -120,6 +123,7 @@ def polyhedron_from_arrays(
 
     labels = group_faces(mesh, angle_tolerance)
     faces = build_faces(mesh, labels)
+    _warn_bent_faces(faces, labels, mesh, source, size, angle_tolerance)
     vertices = np.array(mesh.vertices)
     return Polyhedron(
         source=source,
@@ -131,6 +135,30 @@ def polyhedron_from_arrays(
         support_faces=table_support_faces(faces, vertices, angle_tolerance),
         angle_tolerance=float(angle_tolerance),
     )
+
+
+def _warn_bent_faces(faces, labels, mesh, source: str, size: float, angle_tolerance) -> None:
+    """Warn of faces that the angle tolerance merged but that are far from flat.
+
+    The planner takes every face as the plane of its mean normal, so a
+    contact on a bent face may lie as far from the surface as its corners do.
+    """
+    normals = np.array([face.normal for face in faces])[labels]
+    offsets = np.array([face.offset for face in faces])[labels]
+    corners = np.einsum("tij,tj->ti", np.asarray(mesh.triangles), normals) - offsets[:, None]
+    bend = np.zeros(len(faces))
+    np.maximum.at(bend, labels, np.abs(corners).max(axis=1))
+    bent = np.flatnonzero(bend > BENT_FACE * size)
+    if len(bent):
+        worst = int(bent[np.argmax(bend[bent])])
+        warnings.warn(
+            f"{source}: {len(bent)} face(s) bend off their planes by up to "
+            f"{bend[worst] * 1e3:.2g} mm (face {worst}, angle tolerance "
+            f"{np.degrees(angle_tolerance):.3g} deg): the planner takes them as flat, so "
+            "contacts on them may lie that far from the surface",
+            FcgraspWarning,
+            stacklevel=3,
+        )
 
 
 def _check_triangles(mesh: trimesh.Trimesh, source: str, size: float) -> None:

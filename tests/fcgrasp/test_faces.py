@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +14,7 @@ from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 from fcgrasp import shapes
+from fcgrasp.errors import FcgraspWarning
 from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, group_faces
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.polyhedron import Face, Polyhedron
@@ -332,3 +335,79 @@ def test_random_convex_polyhedra(seed, count):
             edges[key] = edges.get(key, 0) + 1
     assert set(edges.values()) == {2}  # every polygon edge borders exactly two faces
     assert len(corners) - len(edges) + len(faces) == 2  # Euler: V - E + F = 2
+
+
+# --- faces that the angle tolerance could bend round a curved surface -------------------------
+
+
+def assert_faces_within_tolerance_of_their_first_triangle(mesh, labels, tolerance):
+    """Every face's triangles within the tolerance of its first; every face connected."""
+    normals = np.asarray(mesh.face_normals)
+    for label in np.unique(labels):
+        members = np.flatnonzero(labels == label)
+        assert (normals[members] @ normals[members[0]] > np.cos(tolerance) - 1e-12).all()
+        inside = np.isin(mesh.face_adjacency, members).all(axis=1)
+        pieces = trimesh.graph.connected_components(
+            mesh.face_adjacency[inside], nodes=members, min_len=1
+        )
+        assert len(pieces) == 1
+
+
+@pytest.mark.parametrize("sections, tolerance_degrees", [(32, 6), (32, 12), (64, 6), (16, 30)])
+def test_a_tessellated_cylinder_wall_is_not_one_face(sections, tolerance_degrees):
+    # Neighbouring wall facets are 360 / sections degrees apart (11.25 for 32): joined
+    # transitively they would make the whole wall one "planar" face with a hole and a noise
+    # normal. The wall now splits into faces spanning at most the tolerance from their first
+    # triangle, the caps stay whole; below the step nothing joins (2 caps + one face a facet).
+    mesh = trimesh.creation.cylinder(radius=0.04, height=0.08, sections=sections)
+    tolerance = np.radians(tolerance_degrees)
+    labels = group_faces(mesh, tolerance)
+    assert_faces_within_tolerance_of_their_first_triangle(mesh, labels, tolerance)
+    step = 360 / sections
+    count = len(np.unique(labels))
+    if tolerance_degrees < step:
+        assert count == sections + 2
+    else:
+        assert 2 + sections / (1 + tolerance_degrees // step) <= count < sections + 2
+
+
+def test_a_closed_surface_merged_at_a_large_tolerance_loads():
+    # An icosphere at 20 degrees once merged into a face with no boundary (KeyError).
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=0.03)
+    with pytest.warns(FcgraspWarning, match=r"face\(s\) bend off their planes by up to"):
+        polyhedron = polyhedron_from_arrays(
+            mesh.vertices, mesh.faces, "ico", angle_tolerance=np.radians(20)
+        )
+    assert 8 < len(polyhedron.faces) < len(mesh.faces)
+    assert sum(face.area for face in polyhedron.faces) == pytest.approx(mesh.area, rel=1e-9)
+
+
+def test_bent_faces_are_reported_with_their_depth():
+    # Facets 11.25 deg apart, each w = 2 r sin(5.625 deg) = 15.7 mm wide (r = 8 cm, 32
+    # sections), merged at 12 deg: a face of two facets has its fold and outer edges
+    # (w / 2) sin(5.625 deg) = 0.77 mm off its mean plane, one of three more. Both exceed the
+    # report level, 2e-3 of the size (0.32 mm); exact faces (the shipped box) report nothing.
+    mesh = trimesh.creation.cylinder(radius=0.08, height=0.04, sections=32)
+    with pytest.warns(FcgraspWarning, match="bend off their planes") as caught:
+        polyhedron_from_arrays(mesh.vertices, mesh.faces, "cyl", angle_tolerance=np.radians(12))
+    depth = float(re.search(r"by up to ([0-9.]+) mm", str(caught[0].message)).group(1))
+    assert depth > 0.77
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        load_polyhedron(OBJECTS / "box.obj")
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    count=st.integers(6, 60),
+    tolerance_degrees=st.floats(0, 60),
+)
+def test_random_hulls_at_any_tolerance_give_bounded_connected_faces(seed, count, tolerance_degrees):
+    rng = np.random.default_rng(seed)
+    hull = trimesh.convex.convex_hull(rng.normal(size=(count, 3)))
+    tolerance = np.radians(tolerance_degrees)
+    labels = group_faces(hull, tolerance)
+    assert_faces_within_tolerance_of_their_first_triangle(hull, labels, tolerance)
+    _, first = np.unique(labels, return_index=True)
+    assert np.all(np.diff(first) > 0)
