@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fcgrasp.errors import InputError
 from fcgrasp.polyhedron import Face
 
 NON_PARALLEL, DOUBLE_OPPOSITE_PARALLEL, SIMPLE_OPPOSITE_PARALLEL = 0, 1, 2
@@ -44,6 +45,10 @@ COLLINEAR_TIPS = 1e-9
 
 PHI_MARGIN = 1e-9
 """sin φ must be below sin α by this much: φ = α exactly is the boundary, not inside."""
+
+
+class TooManySets(InputError):
+    """More face sets pass §3.1 than the planner will examine (a too finely tessellated mesh)."""
 
 
 @dataclass(frozen=True)
@@ -116,11 +121,14 @@ def select_by_orientation(
     mu: float,
     in_front: np.ndarray | None = None,
     chunk: int = 1 << 20,
+    max_sets: int | None = None,
 ) -> OrientationSelection:
     """§3.1 over every triple of ``faces``: φ < α, the type, thumb and fingers, half-space.
 
     The containment exclusion A1^s ⊂ A2^s needs polygons and is applied to
-    the survivors by :func:`fcgrasp.selection.select_face_sets`.
+    the survivors by :func:`fcgrasp.selection.select_face_sets`. More than
+    ``max_sets`` survivors raise :class:`TooManySets` as soon as a chunk of
+    triples reaches them (memory stays bounded by ``chunk``).
     """
     normals = np.array([f.normal for f in faces], dtype=float).reshape(-1, 3)
     areas = np.array([f.area for f in faces], dtype=float)
@@ -128,9 +136,16 @@ def select_by_orientation(
     if in_front is None:
         in_front = np.ones((len(faces), len(faces)), dtype=bool)
     gram = normals @ normals.T
-    parts = [
-        _classify(columns, gram, areas, mu, in_front) for columns in _triple_chunks(gram, chunk)
-    ]
+    parts, kept = [], 0
+    for columns in _triple_chunks(gram, chunk):
+        parts.append(_classify(columns, gram, areas, mu, in_front))
+        kept += len(parts[-1][0])
+        if max_sets is not None and kept > max_sets:
+            raise TooManySets(
+                f"more than {max_sets:,} face sets of {len(faces)} contactable faces pass the "
+                "orientation test (§3.1), the most the planner examines (about 1 ms and 6 kB "
+                "each): merge near-coplanar triangles (angle tolerance) or simplify the mesh"
+            )
     tested = len(faces) * (len(faces) - 1) * (len(faces) - 2) // 6
     if not parts:
         empty = np.empty(0, dtype=np.int64)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fcgrasp import double_parallel, orientation, position
-from fcgrasp.errors import FcgraspWarning
+from fcgrasp.errors import FcgraspWarning, InputError
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
 from fcgrasp.tolerances import Tolerances
@@ -25,6 +25,12 @@ HALF_SPACE_TOLERANCE = 1e-7
 
 LONG_PLAN_SETS = 10_000
 """More §3.1 survivors than this take seconds to minutes: warn before §3.2 starts."""
+
+MAX_PLAN_SETS = 500_000
+"""Most §3.1 survivors the planner examines: about 8 minutes and 3 GB (6 kB a set)."""
+
+MAX_CONTACTABLE_FACES = 2_000
+"""Most contactable faces: §3.1 alone tests C(n, 3) triples, 1.3e9 for 2,000 faces."""
 
 SECONDS_PER_SET = 1e-3
 """The order of the §3.2 + §3.3 time of one set (0.6-1.1 ms, docs/planner-benchmarks.md)."""
@@ -59,14 +65,23 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
     """Every set that passes §3.1, each with its §3.2 verdict, in a deterministic order.
 
     The order is that of the thumb's and fingers' face ids (thumb first), so
-    it does not depend on how the vectorised pass chunks the triples.
+    it does not depend on how the vectorised pass chunks the triples. Meshes
+    too fine for the method's cubic cost raise :class:`InputError` up front
+    (:data:`MAX_CONTACTABLE_FACES`, :data:`MAX_PLAN_SETS`); more than
+    :data:`LONG_PLAN_SETS` sets give a warning before §3.2 starts.
     """
     check_mu(mu)
     faces = polyhedron.contactable_faces
     size = object_size(polyhedron)
     tol = Tolerances.for_size(size)
+    if len(faces) > MAX_CONTACTABLE_FACES:
+        raise InputError(
+            f"{len(faces):,} contactable faces, more than the {MAX_CONTACTABLE_FACES:,} whose "
+            "triples the planner examines (§3.1 is cubic in the faces): merge near-coplanar "
+            "triangles (angle tolerance) or simplify the mesh"
+        )
     front = orientation.in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
-    chosen = orientation.select_by_orientation(faces, mu, front)
+    chosen = orientation.select_by_orientation(faces, mu, front, max_sets=MAX_PLAN_SETS)
     if len(chosen.thumb) > LONG_PLAN_SETS:
         warnings.warn(_long_plan_message(len(chosen.thumb), len(faces)), FcgraspWarning, 2)
     order = np.lexsort((chosen.finger2, chosen.finger1, chosen.thumb))

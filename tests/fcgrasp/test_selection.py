@@ -11,7 +11,7 @@ from lp_margin import closure_margin
 from scipy.optimize import minimize
 
 from executor.cli import main
-from fcgrasp import selection, shapes
+from fcgrasp import orientation, selection, shapes
 from fcgrasp.closure import check_force_closure, contact_wrenches
 from fcgrasp.contacts import construct_contacts
 from fcgrasp.errors import FcgraspWarning
@@ -123,6 +123,32 @@ def test_a_long_plan_is_announced_before_it_starts(monkeypatch, capsys):
     err = capsys.readouterr().err
     assert err.startswith("fcgrasp: warning: 6 face sets of 5 contactable faces pass")
     assert err.count("\n") == 1 and "simplify the mesh" in err
+
+
+@pytest.mark.parametrize(
+    "limit, value, message",
+    [
+        ("MAX_PLAN_SETS", 5, "more than 5 face sets of 5 contactable faces pass the orientation"),
+        ("MAX_CONTACTABLE_FACES", 4, "5 contactable faces, more than the 4 whose triples"),
+    ],
+)
+def test_a_mesh_too_fine_for_the_method_is_refused(monkeypatch, capsys, limit, value, message):
+    # The cube at mu = 0.3: 5 contactable faces, 6 sets. Past either limit: exit 2, one line.
+    monkeypatch.setattr(selection, limit, value)
+    assert main(["plan", str(CUBE), "--mu", "0.3"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"fcgrasp: error: {message}") and err.count("\n") == 1
+    assert "simplify the mesh" in err
+
+
+def test_the_set_limit_stops_the_orientation_pass_early():
+    # With chunks of one triple's row the pass raises on the chunk that crosses the limit.
+    faces = solid(shapes.box(0.05, 0.05, 0.05)).faces
+    everything = orientation.select_by_orientation(faces, 0.3)
+    assert len(everything) == 12  # support face included: 6 + 6 sets with the bottom
+    orientation.select_by_orientation(faces, 0.3, chunk=1, max_sets=12)
+    with pytest.raises(orientation.TooManySets, match="more than 11 face sets of 6"):
+        orientation.select_by_orientation(faces, 0.3, chunk=1, max_sets=11)
 
 
 def test_nested_finger_projections_are_excluded():
