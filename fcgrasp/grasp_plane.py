@@ -45,6 +45,10 @@ class GraspPlaneError(Exception):
     """The grasp plane of a set cannot be built (a rejection reason, not bad input)."""
 
 
+class FaceTooNarrow(GraspPlaneError):
+    """A face of the set keeps no area when shrunk by the security distance (§4)."""
+
+
 @dataclass(frozen=True, eq=False)
 class GraspPlane:
     """Π_p with the paper's entities, all 2-D in :attr:`frame` except the 3-D anchors.
@@ -143,8 +147,8 @@ def _section(face, frame: PlaneFrame, height: float, security: float, index: int
     """a_i: the longest piece of Π_p ∩ (A_i shrunk by the security distance): its two ends."""
     rings = face_rings(face, security)
     if not rings:
-        raise GraspPlaneError(
-            f"4: face {face.id} is narrower than twice the security distance ({security} m)"
+        raise FaceTooNarrow(
+            f"4: face {face.id} keeps no area when shrunk by the security distance ({security:g} m)"
         )
     # Face coordinates a lie on Π_p when g · a = height - normal · centroid.
     gx, gy, base = (frame.normal @ face.affine).tolist()

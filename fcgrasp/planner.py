@@ -17,7 +17,7 @@ import numpy as np
 from fcgrasp.closure import DEFAULT_CONE_EDGES, ClosureResult, check_force_closure
 from fcgrasp.contacts import ContactConstruction, construct_contacts
 from fcgrasp.errors import InputError
-from fcgrasp.grasp_plane import GraspPlane, GraspPlaneError, build_grasp_plane
+from fcgrasp.grasp_plane import FaceTooNarrow, GraspPlane, GraspPlaneError, build_grasp_plane
 from fcgrasp.limits import check_cone_edges
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.quality import Quality, measure, quality_from_measures
@@ -58,6 +58,8 @@ class RankedSet:
     quality: Quality | None
     plane: GraspPlane | None
     reason: str | None = None
+    too_narrow: bool = False
+    """The set failed because a face has no room for a contact (:class:`FaceTooNarrow`)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,16 +79,21 @@ class Plan:
         if self.grasps:
             return None
         if not self.face_sets:
-            return f"no set of faces allows a force-closure grasp with mu = {self.mu:.2f}"
+            return f"no set of faces allows a force-closure grasp with mu = {self.mu:.3g}"
         if not self.ranking:
-            return f"no set of faces passes the position selection (§3.2) with mu = {self.mu:.2f}"
-        unbuilt = [ranked.reason for ranked in self.ranking if ranked.quality is None]
+            return f"no set of faces passes the position selection (§3.2) with mu = {self.mu:.3g}"
+        unbuilt = [ranked for ranked in self.ranking if ranked.quality is None]
         if len(unbuilt) == len(self.ranking):
             more = f" (and {len(unbuilt) - 1} more sets)" if len(unbuilt) > 1 else ""
-            head = f"no accepted set has a grasp plane with mu = {self.mu:.2f}"
-            return f"{head}: {unbuilt[0]}{more}"
+            if all(ranked.too_narrow for ranked in unbuilt):
+                return (
+                    f"no accepted set has room for its contacts with mu = {self.mu:.3g}: "
+                    f"{unbuilt[0].reason}{more}; a smaller security distance may help"
+                )
+            head = f"no accepted set has a grasp plane with mu = {self.mu:.3g}"
+            return f"{head}: {unbuilt[0].reason}{more}"
         return (
-            f"no accepted set gave a verified force-closure grasp with mu = {self.mu:.2f} "
+            f"no accepted set gave a verified force-closure grasp with mu = {self.mu:.3g} "
             f"({len(self.failures)} tried)"
         )
 
@@ -140,7 +147,8 @@ def rank(
         try:
             plane = build_grasp_plane(face_set, polyhedron, mu, security_distance, tol)
         except GraspPlaneError as error:
-            ranked.append(RankedSet(face_set, None, None, str(error)))
+            narrow = isinstance(error, FaceTooNarrow)
+            ranked.append(RankedSet(face_set, None, None, str(error), narrow))
             continue
         quality = quality_from_measures(measure(face_set, plane, polyhedron, tol), face_set.kind)
         ranked.append(RankedSet(face_set, quality, plane))

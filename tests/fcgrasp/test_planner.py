@@ -120,8 +120,23 @@ def test_no_grasp_plane_is_the_reason_given():
     result = plan(polyhedron_from_arrays(*_arrays(shapes.regular_tetrahedron(0.08))), 4.0)
     assert not result.grasps and not result.failures
     assert [r.face_set.kind for r in result.ranking] == ["double-opposite-parallel"]
-    assert result.reason.startswith("no accepted set has a grasp plane with mu = 4.00: 3.3: a_")
+    assert result.reason.startswith("no accepted set has a grasp plane with mu = 4: 3.3: a_")
     assert result.reason.endswith(result.ranking[0].reason)
+
+
+def test_faces_too_narrow_for_the_security_distance_are_the_reason_given():
+    # An octagonal prism of circumradius 1 cm: its sides are 2 sin(22.5 deg) cm = 7.65 mm wide,
+    # under twice the 5 mm security distance, and every set holds two sides (one cap is the
+    # support face). With 2 mm there is room: a verified grasp.
+    angles = np.radians(22.5 + 45 * np.arange(8))
+    outline = 0.01 * np.column_stack([np.cos(angles), np.sin(angles)])
+    polyhedron = polyhedron_from_arrays(*_arrays(shapes.prism(outline, 0.06)))
+    result = plan(polyhedron, 0.5)
+    assert not result.grasps and all(ranked.too_narrow for ranked in result.ranking)
+    assert result.reason.startswith("no accepted set has room for its contacts with mu = 0.5: 4:")
+    assert "keeps no area when shrunk by the security distance (0.005 m)" in result.reason
+    assert result.reason.endswith("; a smaller security distance may help")
+    assert plan(polyhedron, 0.5, security_distance=0.002).grasps
 
 
 def _arrays(mesh):

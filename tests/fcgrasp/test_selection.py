@@ -107,7 +107,7 @@ def test_cli_plan_exits_1_without_a_set(tmp_path, capsys):
     path = tmp_path / "tetrahedron.stl"
     shapes.regular_tetrahedron(0.08).export(path)
     assert main(["plan", str(path), "--mu", "0.30"]) == 1
-    assert "no set of faces allows a force-closure grasp with mu = 0.30" in capsys.readouterr().out
+    assert "no set of faces allows a force-closure grasp with mu = 0.3" in capsys.readouterr().out
 
 
 def test_a_long_plan_is_announced_before_it_starts(monkeypatch, capsys):
