@@ -45,6 +45,12 @@ MAX_PIECES = 32
 """Most convex pieces of an exact decomposition; beyond, V-HACD approximates."""
 COLLISION_MARGIN = 0.0
 """m, the object's Bullet collision margin (every piece): its faces are where the mesh says."""
+EXACT_VERSION = "exact-2"
+"""Version of :func:`convex_pieces`, part of its cache key: change it with the algorithm, so
+no cache serves a decomposition the new one would not make. 2: each side of a cut is split
+into its connected bodies (version 1 kept both arms of a U as one piece, hulled into a block)."""
+VHACD_VERSION = "vhacd-1"
+"""Version of :func:`vhacd_parts` (its parameters), part of its cache key."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,29 +90,60 @@ def _reflex_edges(mesh: trimesh.Trimesh) -> np.ndarray:
     return np.flatnonzero(~mesh.face_adjacency_convex & (mesh.face_adjacency_angles > 1e-6))
 
 
+def _bodies(mesh: trimesh.Trimesh) -> list[trimesh.Trimesh]:
+    """The connected bodies of a closed mesh, each a mesh of its own (slivers dropped).
+
+    A cut can leave several bodies on one side of its plane (both arms of a U);
+    taken as one piece, Bullet would make one hull of them and fill the channel.
+    """
+    mesh.merge_vertices()
+    bodies = mesh.split(only_watertight=False) if mesh.body_count > 1 else [mesh]
+    return [body for body in bodies if len(body.faces) and body.volume > 1e-15]
+
+
 def _cut(mesh: trimesh.Trimesh, normal: np.ndarray, origin: np.ndarray) -> list[trimesh.Trimesh]:
-    """The closed pieces of a mesh on either side of a plane (capped)."""
+    """The closed connected pieces of a mesh on either side of a plane (capped)."""
     parts = []
     for side in (1.0, -1.0):
         part = mesh.slice_plane(origin, side * normal, cap=True)
         if part is not None and len(part.faces) and part.volume > 1e-15:
-            part.merge_vertices()
-            parts.append(part)
+            parts.extend(_bodies(part))
     return parts
 
 
 def convex_pieces(mesh: trimesh.Trimesh, limit: int = MAX_PIECES) -> list[trimesh.Trimesh] | None:
     """An exact decomposition of a closed polyhedron into convex pieces, or None.
 
-    While a piece has a reflex edge, it is cut by the plane of one of the faces
-    at such an edge (a cut through a reflex edge leaves it convex on both
-    sides). Of the candidate planes the one leaving the fewest reflex edges is
-    taken, then the one whose smaller piece is largest (no slivers). None when
-    more than ``limit`` pieces would be needed.
+    The mesh is taken body by body (its connected components). While a piece
+    has a reflex edge, it is cut by the plane of one of the faces at such an
+    edge (a cut through a reflex edge leaves it convex on both sides), and each
+    side of the cut is split into its connected bodies. Of the candidate
+    planes the one leaving the fewest reflex edges is taken, then the one whose
+    smaller piece is largest (no slivers). Every piece returned is convex (its
+    hull's volume is its own, :func:`_is_convex`) and their volumes add up to
+    the mesh's. None when more than ``limit`` pieces would be needed, or when a
+    piece without reflex edges is not convex after all (a degenerate cut): the
+    caller falls back to V-HACD.
     """
+    pieces = []
+    for body in _bodies(mesh.copy()):
+        sub = _convex_pieces_of_body(body, limit - len(pieces))
+        if sub is None or len(pieces) + len(sub) > limit:
+            return None
+        pieces.extend(sub)
+    total = sum(piece.volume for piece in pieces)
+    if not pieces or abs(total - mesh.volume) > 1e-6 * abs(mesh.volume):
+        return None
+    return pieces
+
+
+def _convex_pieces_of_body(mesh: trimesh.Trimesh, limit: int) -> list[trimesh.Trimesh] | None:
+    """:func:`convex_pieces` of one connected body."""
+    if limit < 1:
+        return None
     edges = _reflex_edges(mesh)
     if len(edges) == 0:
-        return [mesh]
+        return [mesh] if _is_convex(mesh) else None
     best, seen = None, set()
     for edge in edges:
         for face in mesh.face_adjacency[edge]:
@@ -123,25 +160,28 @@ def convex_pieces(mesh: trimesh.Trimesh, limit: int = MAX_PIECES) -> list[trimes
                 best = (score, parts)
     if best is None:
         return None
-    pieces = []
-    for part in best[1]:
-        sub = convex_pieces(part, limit - len(pieces) - 1)
+    pieces, parts = [], best[1]
+    for k, part in enumerate(parts):  # one piece at least for each part still to come
+        sub = _convex_pieces_of_body(part, limit - len(pieces) - (len(parts) - 1 - k))
         if sub is None or len(pieces) + len(sub) > limit:
             return None
         pieces.extend(sub)
     return pieces
 
 
-def _mesh_key(vertices_b: np.ndarray, triangles: np.ndarray) -> str:
+def _mesh_key(vertices_b: np.ndarray, triangles: np.ndarray, version: str) -> str:
+    """A cache key: a hash of the mesh and of the version of the algorithm that decomposes it."""
     return hashlib.sha256(
-        np.round(vertices_b, 9).tobytes() + np.asarray(triangles, np.int64).tobytes()
+        version.encode()
+        + np.round(vertices_b, 9).tobytes()
+        + np.asarray(triangles, np.int64).tobytes()
     ).hexdigest()[:16]
 
 
 def exact_parts(vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path) -> Path | None:
     """An OBJ of the exact convex pieces of a body-frame mesh (cached), or None."""
     cache_dir.mkdir(parents=True, exist_ok=True)
-    out = cache_dir / f"convex_{_mesh_key(vertices_b, triangles)}.obj"
+    out = cache_dir / f"convex_{_mesh_key(vertices_b, triangles, EXACT_VERSION)}.obj"
     if out.exists():
         return out
     pieces = convex_pieces(trimesh.Trimesh(vertices_b, triangles, process=True))
@@ -165,7 +205,7 @@ def vhacd_parts(
     """The V-HACD decomposition (an OBJ of convex parts) of a body-frame mesh, cached."""
     import pybullet as p
 
-    key = _mesh_key(vertices_b, triangles)
+    key = _mesh_key(vertices_b, triangles, VHACD_VERSION)
     cache_dir.mkdir(parents=True, exist_ok=True)
     out = cache_dir / f"vhacd_{key}.obj"
     if out.exists():
