@@ -9,14 +9,16 @@ and T_WO = T_WB · T_BO with T_BO = (R_pᵀ, −R_pᵀ c).
 Collision shape: a convex mesh is the convex hull of its vertices
 (``GEOM_MESH`` with ``vertices=``, which Bullet hulls). A concave polyhedron is
 cut into convex pieces exactly (:func:`convex_pieces`: planes of faces at its
-reflex edges), written as one OBJ of parts (one ``o`` per piece, one convex
-hull each in Bullet) and cached on disk by a hash of the mesh. V-HACD
+reflex edges, each side of a cut split into its connected bodies), written as
+one OBJ of parts (one ``o`` per piece, one convex hull each in Bullet) and
+cached on disk by a hash of the mesh and of :data:`EXACT_VERSION`. V-HACD
 (``pybullet.vhacd``) is the fallback when that fails (a mesh that would need
-more than :data:`MAX_PIECES` pieces); its console chatter goes to a log file
-beside the cache, not to our stdout/stderr. V-HACD was the only way first, but
-its hulls stand up to 1.7 mm outside the shipped concave meshes and it made the
-paper example's heptagonal prism one hull (the notch filled in), so fingertips
-met the object short of their contacts.
+more than :data:`MAX_PIECES` pieces, or a piece that is not convex after all);
+its console chatter goes to a log file beside the cache, not to our
+stdout/stderr. V-HACD was the only way first, but its hulls stand up to 1.7 mm
+outside the shipped concave meshes and it made the paper example's heptagonal
+prism one hull (the notch filled in), so fingertips met the object short of
+their contacts.
 
 Collision margin: Bullet inflates a convex mesh shape by its margin (PyBullet's
 default 1 mm): the object collided 1 mm outside its faces, rested 1 mm above
