@@ -20,7 +20,11 @@ inequalities, and G f = −w holds to rounding whatever the solver's tolerance.
 
 Two ways in: :func:`solve_forces` goes through qpsolvers (any installed
 solver), :class:`OsqpForceSolver` keeps OSQP's set-up and only updates the
-bounds when the same contacts are solved again with another load.
+bounds when the same contacts are solved again with another load. When the
+first solver gives no acceptable answer (OSQP stops at its iteration limit on
+badly scaled problems, or calls a problem at the edge of feasibility
+infeasible), the same reduced QP is solved again with the active-set solver
+daqp (:data:`FALLBACK_SOLVER`); ``attempts`` records every solve.
 """
 
 from __future__ import annotations
@@ -35,8 +39,11 @@ import numpy as np
 from executor.capacity import infeasibility_reason
 from executor.force_problem import ConstraintMatrices, ForceProblem, constraint_matrices
 from executor.grasp_map import friction_margins
+from executor.native_output import silenced
 
 DEFAULT_SOLVER = "osqp"
+FALLBACK_SOLVER = "daqp"
+"""Dual active set: exact on its active set, indifferent to the scale that stalls OSQP."""
 OSQP_SETTINGS = {
     "eps_abs": 1e-9,
     "eps_rel": 1e-9,
@@ -124,9 +131,11 @@ class ForceSolution:
     """The answer of the force QP: forces or the reason there are none.
 
     ``status`` is "optimal", "infeasible" (no forces hold the load within the
-    cones and limits: a valid negative answer) or "failed" (the solver gave
-    up on a feasible problem). ``residual`` is |G f + w| (N, N·m);
-    ``solve_time`` is the wall time spent in the solver, set-up included.
+    cones and limits: a valid negative answer) or "failed" (the solvers gave
+    up on a feasible problem). ``solver``/``solver_status`` are those of the
+    last solve, the one that answered; ``attempts`` lists every solve as
+    (margin, solver, status), so a fallback shows. ``residual`` is |G f + w|
+    (N, N·m); ``solve_time`` is the wall time spent in the solvers, set-up included.
     """
 
     status: str
@@ -139,6 +148,7 @@ class ForceSolution:
     margin_used: float | None
     solve_time: float
     problem: ForceProblem
+    attempts: tuple[tuple[float, str, str], ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -161,6 +171,10 @@ class ForceSolution:
             "reason": self.reason,
             "solver": self.solver,
             "solver_status": self.solver_status,
+            "attempts": [
+                {"margin": margin, "solver": solver, "status": status}
+                for margin, solver, status in self.attempts
+            ],
             "solve_time": self.solve_time,
             "mass": problem.mass,
             "gravity": problem.gravity,
@@ -181,23 +195,17 @@ Backend = Callable[[ReducedQP, np.ndarray, np.ndarray, float], tuple[np.ndarray 
 
 
 def solve_forces(
-    problem: ForceProblem, solver: str = DEFAULT_SOLVER, relax_margin: bool = True
+    problem: ForceProblem,
+    solver: str = DEFAULT_SOLVER,
+    relax_margin: bool = True,
+    fallback: str | None = FALLBACK_SOLVER,
 ) -> ForceSolution:
-    """The least-squeeze forces of ``problem`` with a qpsolvers solver (OSQP by default)."""
-    import qpsolvers
+    """The least-squeeze forces of ``problem`` with a qpsolvers solver (OSQP by default).
 
-    if solver not in qpsolvers.available_solvers:
-        from fcgrasp.errors import InputError
-
-        raise InputError(
-            f"QP solver {solver!r} is not installed; available: "
-            + ", ".join(sorted(qpsolvers.available_solvers))
-        )
-
-    def backend(reduced: ReducedQP, lower: np.ndarray, upper: np.ndarray, margin: float):
-        return _qpsolvers_solve(qpsolvers, solver, reduced, lower, upper)
-
-    return _solve(problem, solver, backend, relax_margin)
+    When ``solver`` gives no acceptable answer, ``fallback`` (daqp; None: none) tries again.
+    """
+    _check_installed(solver)
+    return _solve(problem, [(solver, _qpsolvers_backend(solver))], relax_margin, fallback)
 
 
 class OsqpForceSolver:
@@ -210,8 +218,9 @@ class OsqpForceSolver:
     solution. Otherwise it sets up again.
     """
 
-    def __init__(self, **settings) -> None:
+    def __init__(self, fallback: str | None = FALLBACK_SOLVER, **settings) -> None:
         self.settings = {**OSQP_SETTINGS, **settings}
+        self.fallback = fallback
         self._structure: ForceProblem | None = None
         self._instances: dict[float, tuple[ReducedQP, object]] = {}
         self.setups = 0
@@ -221,7 +230,9 @@ class OsqpForceSolver:
         if self._structure is None or not self._structure.same_structure(problem):
             self._instances.clear()
             self._structure = problem
-        return _solve(problem, "osqp", self._backend, relax_margin, self._reduced)
+        return _solve(
+            problem, [("osqp", self._backend)], relax_margin, self.fallback, self._reduced
+        )
 
     def _reduced(self, problem: ForceProblem, margin: float) -> ReducedQP:
         if margin not in self._instances:
@@ -256,16 +267,44 @@ class OsqpForceSolver:
         return (np.array(result.x) if found else None), str(result.info.status)
 
 
+def _check_installed(solver: str) -> None:
+    import qpsolvers
+
+    if solver not in qpsolvers.available_solvers:
+        from fcgrasp.errors import InputError
+
+        raise InputError(
+            f"QP solver {solver!r} is not installed; available: "
+            + ", ".join(sorted(qpsolvers.available_solvers))
+        )
+
+
+def _qpsolvers_backend(solver: str) -> Backend:
+    def backend(reduced: ReducedQP, lower: np.ndarray, upper: np.ndarray, margin: float):
+        return _qpsolvers_solve(solver, reduced, lower, upper)
+
+    return backend
+
+
 def _solve(
     problem: ForceProblem,
-    solver: str,
-    backend: Backend,
+    solvers: list[tuple[str, Backend]],
     relax_margin: bool,
+    fallback: str | None,
     reducer: Callable[[ForceProblem, float], ReducedQP] = reduce,
 ) -> ForceSolution:
-    """Solve with the problem's margin, then (if allowed and needed) with none."""
+    """Solve with the problem's margin, then (if allowed and needed) with none.
+
+    Each margin is tried with every solver in turn (the fallback after the first) until one
+    answers within the constraints. All output is discarded meanwhile
+    (:func:`~executor.native_output.silenced`): OSQP prints "Polishing not needed ..." even
+    when not verbose, which corrupted ``--json`` output.
+    """
+    if fallback is not None and fallback != solvers[0][0]:
+        _check_installed(fallback)
+        solvers = [*solvers, (fallback, _qpsolvers_backend(fallback))]
     margins = [problem.margin] + ([0.0] if relax_margin and problem.margin > 0 else [])
-    elapsed, status = 0.0, "not solved"
+    elapsed, attempts = 0.0, []
     for margin in margins:
         reduced = reducer(problem, margin)
         particular, lower, upper, residual = reduced.bounds(problem)
@@ -274,23 +313,31 @@ def _solve(
                 f"the contacts cannot balance the load: the grasp map has rank {reduced.rank} "
                 f"< 6 and the load has a part outside its range ({residual:.3g})"
             )
-            return _negative(problem, "infeasible", reason, solver, "not solved", elapsed)
-        start = time.perf_counter()
-        if reduced.null.shape[1] == 0:
-            z, status = np.zeros(0), "fixed by equilibrium"
-            if not _within(reduced.inequalities @ z, lower, upper):
-                z, status = None, "infeasible"
-        else:
-            z, status = backend(reduced, lower, upper, margin)
-        elapsed += time.perf_counter() - start
-        if z is not None and _within(reduced.inequalities @ z, lower, upper):
-            forces = particular + reduced.null @ z
-            return _positive(problem, reduced, forces, solver, status, margin, elapsed)
+            return _negative(problem, "infeasible", reason, solvers[0][0], "not solved", elapsed)
+        for name, backend in solvers:
+            start = time.perf_counter()
+            if reduced.null.shape[1] == 0:
+                z, status = np.zeros(0), "fixed by equilibrium"
+                if not _within(reduced.inequalities @ z, lower, upper):
+                    z, status = None, "infeasible"
+            else:
+                with silenced():
+                    z, status = backend(reduced, lower, upper, margin)
+            elapsed += time.perf_counter() - start
+            attempts.append((margin, name, status))
+            if z is not None and _within(reduced.inequalities @ z, lower, upper):
+                forces = particular + reduced.null @ z
+                return _positive(problem, reduced, forces, attempts, elapsed)
+            if reduced.null.shape[1] == 0:
+                break  # no solver involved: another one would not change the answer
+    solver, status = attempts[-1][1:]
     reason = infeasibility_reason(problem, margins[-1])
     if reason is None:
-        reason = f"solver {solver} did not find the forces (status: {status})"
-        return _negative(problem, "failed", reason, solver, status, elapsed)
-    return _negative(problem, "infeasible", reason, solver, status, elapsed)
+        names = [name for name, _ in solvers]
+        what = f"solvers {' and '.join(names)}" if len(names) > 1 else f"solver {names[0]}"
+        reason = f"{what} did not find the forces (status: {status})"
+        return _negative(problem, "failed", reason, solver, status, elapsed, attempts)
+    return _negative(problem, "infeasible", reason, solver, status, elapsed, attempts)
 
 
 def _within(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
@@ -300,8 +347,10 @@ def _within(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
     )
 
 
-def _qpsolvers_solve(qpsolvers, solver: str, reduced: ReducedQP, lower, upper):
+def _qpsolvers_solve(solver: str, reduced: ReducedQP, lower, upper):
     """One solve through qpsolvers' Problem/solve_problem, inequalities as G z <= h."""
+    import qpsolvers
+
     finite_upper, finite_lower = np.isfinite(upper), np.isfinite(lower)
     a = reduced.inequalities
     g = np.vstack([a[finite_upper], -a[finite_lower]])
@@ -316,7 +365,7 @@ def _qpsolvers_solve(qpsolvers, solver: str, reduced: ReducedQP, lower, upper):
     return (np.asarray(solution.x) if found else None), ("solved" if found else "not found")
 
 
-def _positive(problem, reduced, forces, solver, status, margin, elapsed) -> ForceSolution:
+def _positive(problem, reduced, forces, attempts, elapsed) -> ForceSolution:
     forces = forces.reshape(-1, 3)
     frames = reduced.matrices.frames
     f_normal, f_tangential, margins = friction_margins(forces, frames, problem.mu)
@@ -338,12 +387,15 @@ def _positive(problem, reduced, forces, solver, status, margin, elapsed) -> Forc
         for i in range(problem.count)
     )
     residual = float(np.linalg.norm(reduced.matrices.grasp @ forces.ravel() + problem.load()))
+    margin, solver, status = attempts[-1]
     return ForceSolution(
-        "optimal", None, solver, status, fingers, residual, problem.margin, margin, elapsed, problem
-    )
+        "optimal", None, solver, status, fingers, residual, problem.margin, margin, elapsed,
+        problem, tuple(attempts),
+    )  # fmt: skip
 
 
-def _negative(problem, status, reason, solver, solver_status, elapsed) -> ForceSolution:
+def _negative(problem, status, reason, solver, solver_status, elapsed, attempts=()):
     return ForceSolution(
-        status, reason, solver, solver_status, (), None, problem.margin, None, elapsed, problem
-    )
+        status, reason, solver, solver_status, (), None, problem.margin, None, elapsed,
+        problem, tuple(attempts),
+    )  # fmt: skip

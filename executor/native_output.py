@@ -4,12 +4,13 @@ PyBullet prints its build line and warnings, urdfdom its parse errors, on the
 process's own file descriptors, where ``sys.stdout`` and ``sys.stderr`` never
 see them: :func:`redirected_output` sends them to a file for a while,
 :func:`captured_stderr` keeps what goes to fd 2 so it can be put in words of
-our own.
+our own. :func:`silenced` discards both layers of printing, Python's and C's.
 """
 
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import sys
 import tempfile
@@ -38,6 +39,23 @@ def redirected_output(path: Path) -> Iterator[None]:
             for fd, copy in zip((1, 2), saved, strict=True):
                 os.dup2(copy, fd)
                 os.close(copy)
+
+
+@contextlib.contextmanager
+def silenced() -> Iterator[None]:
+    """Discard all output inside the block: fd 1 and 2 and Python's ``sys.stdout``/``stderr``.
+
+    Redirecting the file descriptors alone misses a C extension that prints through
+    ``PySys_WriteStdout`` (OSQP does: "Polishing not needed ..."), which writes to
+    ``sys.stdout`` and reaches fd 1 when Python flushes it, after the block.
+    """
+    sink = io.StringIO()
+    with (
+        redirected_output(Path(os.devnull)),
+        contextlib.redirect_stdout(sink),
+        contextlib.redirect_stderr(sink),
+    ):
+        yield
 
 
 @contextlib.contextmanager

@@ -183,7 +183,7 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
         print(f"{solution.status}: {solution.reason}")
         return
     print(
-        f"optimal ({solution.solver}: {solution.solver_status}, "
+        f"optimal ({solution.solver}: {solution.solver_status}{_fallback(solution)}, "
         f"{solution.solve_time * 1e3:.3g} ms): friction margin {solution.margin_used:g} of mu "
         f"= {solution.problem.mu:g} kept (asked {solution.margin_target:g}), "
         f"equilibrium residual {solution.residual:.2g}"
@@ -207,6 +207,12 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
         )
     if plot is not None:
         print(f"plot: {plot}")
+
+
+def _fallback(solution) -> str:
+    """' after osqp: STATUS' when another solver tried first and gave no answer."""
+    others = [(name, status) for _, name, status in solution.attempts if name != solution.solver]
+    return f" after {others[-1][0]}: {others[-1][1]}" if others else ""
 
 
 def _clean(value):

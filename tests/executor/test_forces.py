@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from executor.capacity import grasp_capacity
 from executor.force_problem import MARGIN_FLOOR, ForceProblem
 from executor.forces import OsqpForceSolver, solve_forces
 from fcgrasp.errors import InputError
@@ -132,6 +133,46 @@ def test_osqp_and_daqp_agree_to_1e4_newton():
             assert osqp.ok and daqp.ok and direct.ok
             assert np.abs(osqp.forces - daqp.forces).max() < 1e-4
             assert np.abs(direct.forces - daqp.forces).max() < 1e-4
+
+
+@pytest.mark.parametrize("mu", [0.001, 0.005])
+def test_daqp_answers_when_osqp_stalls_on_tiny_friction(mu):
+    # N ~ m g / (2 μ) ~ 100-500 N against eps 1e-9: OSQP stops at its iteration limit.
+    problem = cube_problem(mu=mu, mass=0.1, f_max=np.inf)
+    expected = closed_form(0.1, mu, 0.2, 0.5, 8)
+    for solution in (solve_forces(problem), OsqpForceSolver().solve(problem)):
+        assert solution.ok and solution.margin_used == 0.2, solution.reason
+        assert solution.solver == "daqp" and solution.attempts[0][:2] == (0.2, "osqp")
+        np.testing.assert_allclose(solution.forces, expected, rtol=1e-9, atol=1e-6)
+    alone = solve_forces(problem, fallback=None)
+    assert alone.attempts[0] == (0.2, "osqp", "not found")  # the failure the fallback covers
+
+
+TETRAHEDRON = {  # fcgrasp plan scenarios/objects/tetrahedron.stl --mu 0.5, grasp 0
+    "points": [[-0.015, 0.0086602538, 0.0163299310], [0.0, -0.0173205086, 0.0163299312],
+               [0.015, 0.0086602538, 0.0163299310]],
+    "normals": [[0.8164965896, -0.4714045009, -0.3333333401], [0.0, 0.9428090350, -0.3333333518],
+                [-0.8164965896, -0.4714045009, -0.3333333401]],
+    "mu": 0.5,
+    "center_of_mass": [0.0, 0.0, 0.016329931095],
+}  # fmt: skip
+
+
+def test_every_load_at_the_reported_capacity_is_solved():
+    # At the capacity the feasible set is a single point: OSQP called 16 of 32 directions
+    # "primal infeasible" (or gave up), daqp solves them.
+    problem = ForceProblem(**TETRAHEDRON, mass=0.1, f_max=10.0)
+    capacity = grasp_capacity(problem, 32)
+    for direction, force in zip(capacity.directions, capacity.force, strict=True):
+        solution = solve_forces(problem.replace(external_wrench=[*(force * direction), 0, 0, 0]))
+        assert solution.ok, solution.reason
+        assert equilibrium_error(solution.problem, solution.forces) < 1e-6
+
+
+def test_the_fallback_leaves_osqps_answers_alone():
+    solution = solve_forces(cube_problem())
+    assert solution.attempts == ((0.2, "osqp", "solved"),) and solution.solver == "osqp"
+    assert solution.as_dict()["attempts"] == [{"margin": 0.2, "solver": "osqp", "status": "solved"}]
 
 
 def test_f_max_too_low_is_infeasible_with_the_needed_force():

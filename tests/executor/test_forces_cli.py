@@ -88,6 +88,18 @@ def test_f_max_inf_is_no_limit_and_null_in_json(tmp_path, capsys):
     assert document["capacity"]["min_force"] is None  # unbounded: no finite force breaks it
 
 
+def test_osqps_native_prints_stay_out_of_the_json(tmp_path, capfd):
+    # All three fingers on the bottom face pushing up: OSQP's C code printed "Polishing not
+    # needed - no active set detected at optimal point" to fd 1, before the JSON document.
+    bottom = [[0.01, 0, -A], [-0.01, 0.01, -A], [-0.01, -0.01, -A]]
+    contacts = [{"finger": i + 1, "point": p, "normal": [0, 0, 1]} for i, p in enumerate(bottom)]
+    path = write_plan(tmp_path, grasp={"contacts": contacts})
+    argv = ["forces", str(path), "--mass", "0.1", "--f-min", "0", "--f-max", "inf", "--json"]
+    assert main(argv) == 0
+    captured = capfd.readouterr()
+    assert strict_json(captured.out)["status"] == "optimal" and captured.err == ""
+
+
 def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
     code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "1"])
     out = capsys.readouterr().out

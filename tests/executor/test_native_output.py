@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from executor.hand import load_hand
-from executor.native_output import captured_stderr
+from executor.native_output import captured_stderr, silenced
 from fcgrasp.errors import InputError
 
 
@@ -18,6 +18,17 @@ def test_lines_written_to_fd_2_are_captured_not_shown(capfd):
         os.write(2, b"Error:   something a C++ library said\n   at line 3\n")
     assert printed == ["Error:   something a C++ library said", "   at line 3"]
     assert capfd.readouterr().err == ""
+
+
+def test_silenced_discards_python_and_c_level_prints(capfd):
+    # OSQP prints through PySys_WriteStdout (sys.stdout), PyBullet through fd 1.
+    with silenced():
+        print("through sys.stdout")
+        sys.stderr.write("through sys.stderr\n")
+        os.write(1, b"through fd 1\n")
+        os.write(2, b"through fd 2\n")
+    print("after")
+    assert capfd.readouterr() == ("after\n", "")
 
 
 def test_an_unexpected_error_keeps_the_librarys_words(capfd):
