@@ -16,6 +16,11 @@ that some fingertip forces balance on top of the weight:
   scenario's limits): what any fingertip forces within the limits resist, an
   upper bound for every controller.
 
+A finger whose QP normal force is solver dust (below
+:data:`executor.forces.SOLVER_DUST`, with ``f_min`` 0) does not press: held at
+its force it can push nothing, so the squeeze problem leaves it out (its
+normal force may be a rounding −2e-17 N, which no limit accepts).
+
 ``load_squeeze`` = 1 / s_squeeze is the fraction of the squeeze capacity the
 disturbance uses (< 1: the planned forces hold it by their margins alone);
 ``load_limit`` likewise. None (JSON null) when the capacity is 0: no multiple
@@ -30,11 +35,14 @@ import numpy as np
 
 from executor.capacity import resistible_magnitude
 from executor.force_problem import ForceProblem, constraint_matrices
+from executor.forces import SOLVER_DUST
 
 
-def _load(problem: ForceProblem, direction: np.ndarray) -> float | None:
+def _load(problem: ForceProblem | None, direction: np.ndarray) -> float | None:
     if not np.any(direction):
         return 0.0
+    if problem is None:  # no finger presses: nothing resists any multiple of the disturbance
+        return None
     s = resistible_magnitude(problem, constraint_matrices(problem, 0.0), direction)
     return 0.0 if math.isinf(s) else (None if s <= 1e-9 else 1.0 / s)
 
@@ -47,7 +55,7 @@ def disturbance_loads(
     ``problem`` is the scenario's force problem (object frame), ``normal_forces``
     the QP's f_n,i, ``rotation`` R_WO (disturbances are in the world frame).
     """
-    squeeze = problem.replace(f_min=normal_forces, f_max=normal_forces)
+    squeeze = squeeze_problem(problem, np.asarray(normal_forces, dtype=float))
     out = []
     for d in disturbances:
         force, torque = rotation.T @ np.asarray(d.force), rotation.T @ np.asarray(d.torque)
@@ -63,3 +71,21 @@ def disturbance_loads(
             }
         )
     return out
+
+
+def squeeze_problem(problem: ForceProblem, normal_forces: np.ndarray) -> ForceProblem | None:
+    """``problem`` with each pressing finger's normal force held at its QP value.
+
+    Fingers that do not press (f_n < SOLVER_DUST) are left out; None when none presses.
+    """
+    pressing = np.flatnonzero(normal_forces >= SOLVER_DUST)
+    if not pressing.size:
+        return None
+    held = normal_forces[pressing]
+    return problem.replace(
+        points=problem.points[pressing],
+        normals=problem.normals[pressing],
+        fingers=tuple(problem.fingers[i] for i in pressing),
+        f_min=held,
+        f_max=held,
+    )

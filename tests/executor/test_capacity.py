@@ -17,8 +17,10 @@ import pytest
 
 from executor.capacity import fibonacci_sphere, grasp_capacity, limit_scale
 from executor.capacity_plot import plot_capacity
+from executor.disturbance_margin import disturbance_loads, squeeze_problem
 from executor.force_problem import ForceProblem
 from executor.forces import solve_forces
+from executor.sim_types import Disturbance
 from fcgrasp.errors import InputError
 
 A = 0.05
@@ -101,3 +103,19 @@ def test_plot_writes_a_png(tmp_path):
 def test_plot_refuses_a_grasp_that_drops_its_load(tmp_path):
     with pytest.raises(InputError):
         plot_capacity(grasp_capacity(cube_problem(f_max=1.0), 8), tmp_path / "x.png")
+
+
+def test_squeeze_load_leaves_out_a_finger_that_does_not_press():
+    # With f_min 0 the thumb's QP normal force was solver dust, -2e-17 N: the squeeze problem
+    # (f_min = f_max = f_n) was refused with "f_min must be >= 0 N" (fcgrasp run, exit 2).
+    problem = cube_problem(mass=0.1)
+    normal = np.array([1.07, 1.07, -2.1e-17])
+    push = Disturbance(force=(0.0, 0.0, -0.5))
+    (load,) = disturbance_loads(problem, normal, np.eye(3), [push])
+    held = squeeze_problem(problem, normal)
+    assert held.fingers == (1, 2) and held.f_min.tolist() == held.f_max.tolist() == [1.07, 1.07]
+    # The pressing pair carries s along -z up to 2 μ N - m g by friction (μ shrunk by 1e-6).
+    assert load["load_squeeze"] == pytest.approx(0.5 / (2 * 0.5 * 1.07 - 0.1 * 9.81), rel=1e-4)
+    assert squeeze_problem(problem, np.zeros(3)) is None
+    (idle,) = disturbance_loads(problem, np.zeros(3), np.eye(3), [push, Disturbance()])[:1]
+    assert idle["load_squeeze"] is None and idle["load_limit"] is not None
