@@ -1,10 +1,10 @@
 """Many scenarios in parallel processes; one row per scenario, one failure stops nothing.
 
 A row's ``exit`` is what ``fcgrasp run`` exits with for that scenario (0 held, 1
-a negative answer, 2 bad input), or :data:`EXIT_CRASHED` (3) when the run
-raised anything else: a bug, not an answer about the grasp, which ``fcgrasp
-run`` would end with a traceback; its stage is "error" and its reason the
-exception's type and message.
+a negative answer, 2 bad input, 3 the force solvers failed, stage "forces"), or
+:data:`EXIT_CRASHED` (3) when the run raised anything else: a bug, not an answer
+about the grasp, which ``fcgrasp run`` would end with a traceback; its stage is
+"error" and its reason the exception's type and message.
 """
 
 from __future__ import annotations

@@ -54,7 +54,8 @@ over or lands elsewhere than the plan assumed.
 
 @dataclass
 class RunOutcome:
-    """The exit code (0 held, 1 a negative answer), the reason and result.json's content."""
+    """The exit code (0 held, 1 a negative answer, 3 the force solvers failed), the reason
+    and result.json's content."""
 
     code: int
     held: bool
@@ -160,6 +161,7 @@ def reach_and_approach(hand, plan, pose_values, settings=None):
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
+    from executor.cli.forces import exit_code
     from executor.disturbance_margin import disturbance_loads
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
@@ -192,10 +194,11 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     timing: dict[str, float] = {}
     result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
 
-    def finish(reason: str | None, stage: str, held: bool = False) -> RunOutcome:
+    def finish(reason: str | None, stage: str, held: bool = False, code: int | None = None):
         result.update(held=held, reason=reason, stage=stage, timing=timing)
         _write(out / "result.json", result)
-        return RunOutcome(EXIT_HELD if held else EXIT_NEGATIVE, held, reason, result)
+        code = (EXIT_HELD if held else EXIT_NEGATIVE) if code is None else code
+        return RunOutcome(code, held, reason, result)
 
     planned = plan(
         polyhedron, scenario.mu, top_k=scenario.top_k, security_distance=scenario.security_distance
@@ -248,7 +251,9 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     _write(out / "forces.json", {**solution.as_dict(), "capacity": None, "disturbances": loads})
     timing["forces"] = time.perf_counter() - t
     if not solution.ok:
-        return finish(f"forces {solution.status}: {solution.reason}", "forces")
+        return finish(
+            f"forces {solution.status}: {solution.reason}", "forces", code=exit_code(solution)
+        )
     torques = grasp_torques(hand, chosen.q, solution, pin.SE3(pose[:3, :3], pose[:3, 3]))
     result["torques"] = torques.as_dict()
     if not torques.within_limits:

@@ -7,7 +7,8 @@ docs/forces.md) in the plan's object frame, with gravity along the outward
 normal of the plan's support face (the object resting on it, as reach and run
 place it; −z without one) unless ``--gravity`` is given. ``--capacity`` adds
 the force-distribution analysis, ``--plot`` writes its picture. Exit 0 with
-forces, 1 when none exist (or the plan has no grasp), 2 on bad input.
+forces, 1 when none exist (or the plan has no grasp), 2 on bad input, 3 when the
+solvers failed on a problem that has forces (an internal failure, not an answer).
 """
 
 from __future__ import annotations
@@ -134,7 +135,14 @@ def run(args: argparse.Namespace) -> int:
         print_json({**solution.as_dict(), "capacity": capacity and capacity.as_dict()})
     else:
         _print_text(solution, capacity, args.plot)
-    return 0 if solution.ok else 1
+    return exit_code(solution)
+
+
+def exit_code(solution) -> int:
+    """0 forces found, 1 none exist (infeasible), 3 the solvers failed (batch's EXIT_CRASHED)."""
+    from executor.batch import EXIT_CRASHED
+
+    return {"optimal": 0, "infeasible": 1}.get(solution.status, EXIT_CRASHED)
 
 
 def _check_outputs(args: argparse.Namespace) -> None:

@@ -106,6 +106,17 @@ def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
     assert code == 1 and out.startswith("infeasible: f_max = 1 N is too low")
 
 
+def test_solvers_that_give_up_exit_3_not_1(tmp_path, capsys, monkeypatch):
+    # "failed" (no solver answered a feasible problem) exited 1 like a valid "infeasible".
+    import executor.forces
+
+    monkeypatch.setattr(executor.forces, "_qpsolvers_solve", lambda *args: (None, "not found"))
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", 0.2)
+    assert code == 3 and document["status"] == "failed"
+    assert document["reason"].startswith("solvers osqp and daqp did not find the forces")
+    assert [a["solver"] for a in document["attempts"]] == ["osqp", "daqp", "osqp", "daqp"]
+
+
 def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
     code, document = run_json(capsys, write_plan(tmp_path, grasp=None), "--mass", 1)
     assert code == 1 and document["reason"] == "the plan has no grasp"
