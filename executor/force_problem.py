@@ -9,7 +9,9 @@ and the fingers' normal-force limits. SI units, object frame, inward normals.
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -66,25 +68,16 @@ class ForceProblem:
     def __post_init__(self) -> None:
         points = _array(self.points, "contact points").reshape(-1, 3)
         k = len(points)
-        values = {
-            "points": points,
-            "normals": _array(self.normals, "contact normals"),
-            "center_of_mass": _array(self.center_of_mass, "the centre of mass"),
-            "gravity": _array(self.gravity, "gravity"),
-            "external_wrench": _array(self.external_wrench, "the external wrench"),
-            "f_min": np.broadcast_to(_array(self.f_min, "f_min"), (k,)).copy()
-            if np.size(self.f_min) in (1, k)
-            else None,
-            "f_max": np.broadcast_to(_array(self.f_max, "f_max", finite=False), (k,)).copy()
-            if np.size(self.f_max) in (1, k)
-            else None,
-        }
-        _validate(self, k, values)
+        if k == 0:
+            raise InputError("a force problem needs at least one contact")
+        values = {"points": points, "normals": _array(self.normals, "contact normals")}
+        if values["normals"].shape != (k, 3):
+            raise InputError("each contact needs one normal [nx, ny, nz]")
+        normal_lengths(values["normals"])
         values["normals"] = values["normals"] / np.linalg.norm(
             values["normals"], axis=1, keepdims=True
         )
-        values.update(mu=float(self.mu), mass=float(self.mass), margin=float(self.margin))
-        values.update(fingers=tuple(int(f) for f in self.fingers))
+        values.update(_settings(self, k))
         for name, value in values.items():
             if isinstance(value, np.ndarray):
                 value.setflags(write=False)
@@ -153,35 +146,68 @@ def _array(value, what: str, finite: bool = True) -> np.ndarray:
     return array
 
 
-def _validate(problem: ForceProblem, k: int, values: dict) -> None:
-    """Raise :class:`InputError` for a problem the QP cannot take."""
-    if k == 0:
-        raise InputError("a force problem needs at least one contact")
-    if values["normals"].shape != (k, 3):
-        raise InputError("each contact needs one normal [nx, ny, nz]")
-    normal_lengths(values["normals"])
+def check_settings(count: int = 3, **settings) -> None:
+    """Raise :class:`InputError` for settings a problem of ``count`` contacts would refuse.
+
+    ``settings`` are :class:`ForceProblem` fields other than the contacts (mu, mass,
+    center_of_mass, gravity, f_min, ...; the defaults for those left out, mu and
+    center_of_mass required): bad input is told even when there are no contacts to solve
+    for, as for a plan without a grasp.
+    """
+    defaults = {
+        f.name: f.default_factory() if f.default_factory is not dataclasses.MISSING else f.default
+        for f in dataclasses.fields(ForceProblem)
+        if f.name not in ("points", "normals")
+    }
+    defaults["fingers"] = tuple(range(1, count + 1))
+    _settings(SimpleNamespace(**{**defaults, **settings}), count)
+
+
+def _settings(source, k: int) -> dict:
+    """The validated non-contact fields of ``source`` (a problem) for k contacts."""
+    values = {
+        "center_of_mass": _array(source.center_of_mass, "the centre of mass"),
+        "gravity": _array(source.gravity, "gravity"),
+        "external_wrench": _array(source.external_wrench, "the external wrench"),
+        "mu": _number(source.mu, "mu"),
+        "mass": _number(source.mass, "the mass"),
+        "margin": _number(source.margin, "the friction margin"),
+    }
     for name, shape in (("center_of_mass", (3,)), ("gravity", (3,)), ("external_wrench", (6,))):
         if values[name].shape != shape:
             raise InputError(f"{name.replace('_', ' ')} must have {shape[0]} values")
-    if len(problem.fingers) != k:
-        raise InputError(f"{k} contacts but {len(problem.fingers)} finger numbers")
-    check_mu(problem.mu)
-    if not (np.isfinite(problem.mass) and problem.mass >= 0):
-        raise InputError(f"the mass must be a non-negative number of kg, got {problem.mass}")
-    check_cone_edges(problem.cone_sides, "the friction pyramid's sides")
+    fingers = tuple(source.fingers)
+    if not all(isinstance(f, numbers.Integral) and not isinstance(f, bool) for f in fingers):
+        raise InputError(f"finger numbers must be integers, got {fingers!r}")
+    if len(fingers) != k:
+        raise InputError(f"{k} contacts but {len(fingers)} finger numbers")
+    values["fingers"] = tuple(int(f) for f in fingers)
+    check_mu(values["mu"])
+    if not (np.isfinite(values["mass"]) and values["mass"] >= 0):
+        raise InputError(f"the mass must be a non-negative number of kg, got {values['mass']}")
+    check_cone_edges(source.cone_sides, "the friction pyramid's sides")
+    values["cone_sides"] = int(source.cone_sides)
     load = float(
-        np.abs(load_wrench(problem.mass, values["gravity"], values["external_wrench"])).max()
+        np.abs(load_wrench(values["mass"], values["gravity"], values["external_wrench"])).max()
     )
     if not load <= MAX_LOAD:
         raise InputError(
             f"the load (weight and external wrench) reaches {load:.3g} N or N*m; "
             f"the force QP takes at most {MAX_LOAD:g}"
         )
-    if not (np.isfinite(problem.margin) and 0.0 <= problem.margin < 1.0):
-        raise InputError(f"the friction margin must be in [0, 1), got {problem.margin}")
-    f_min, f_max = values["f_min"], values["f_max"]
-    if f_min is None or f_max is None:
+    if not (np.isfinite(values["margin"]) and 0.0 <= values["margin"] < 1.0):
+        raise InputError(f"the friction margin must be in [0, 1), got {values['margin']}")
+    values.update(_limits(source.f_min, source.f_max, values["fingers"]))
+    return values
+
+
+def _limits(f_min, f_max, fingers: tuple[int, ...]) -> dict:
+    """f_min and f_max per finger, or :class:`InputError`."""
+    k = len(fingers)
+    if np.size(f_min) not in (1, k) or np.size(f_max) not in (1, k):
         raise InputError(f"f_min and f_max must be one number or one per finger ({k})")
+    f_min = np.broadcast_to(_array(f_min, "f_min"), (k,)).copy()
+    f_max = np.broadcast_to(_array(f_max, "f_max", finite=False), (k,)).copy()
     if (f_min < 0).any():
         raise InputError(f"f_min must be >= 0 N, got {_newtons(f_min)}")
     if (f_max <= 0).any():
@@ -190,11 +216,18 @@ def _validate(problem: ForceProblem, k: int, values: dict) -> None:
     if over.size and np.ptp(f_min) == 0 and np.ptp(f_max) == 0:
         raise InputError(f"f_min {f_min[0]:g} N exceeds f_max {f_max[0]:g} N")
     if over.size:
-        fingers = ", ".join(
-            f"finger {problem.fingers[i]}: f_min {f_min[i]:g} N > f_max {f_max[i]:g} N"
-            for i in over
+        pairs = ", ".join(
+            f"finger {fingers[i]}: f_min {f_min[i]:g} N > f_max {f_max[i]:g} N" for i in over
         )
-        raise InputError(f"f_min exceeds f_max ({fingers})")
+        raise InputError(f"f_min exceeds f_max ({pairs})")
+    return {"f_min": f_min, "f_max": f_max}
+
+
+def _number(value, what: str) -> float:
+    """A real number (not a string, not a boolean) as a float."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{what} must be a number, got {value!r}")
+    return float(value)
 
 
 def _newtons(values: np.ndarray) -> str:

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from executor.capacity import grasp_capacity
-from executor.force_problem import MARGIN_FLOOR, ForceProblem
+from executor.force_problem import MARGIN_FLOOR, ForceProblem, check_settings
 from executor.forces import OsqpForceSolver, solve_forces
 from fcgrasp.errors import InputError
 
@@ -260,6 +260,31 @@ def test_bad_input_raises_input_error(changes):
     with pytest.raises(InputError):
         base = {"points": CUBE_POINTS, "normals": CUBE_NORMALS, "center_of_mass": np.zeros(3)}
         ForceProblem(**{**base, "mu": 0.5, "mass": 0.2, **changes})
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        # mass="0.1" and margin=None raised TypeError, mu="0.5" was taken, fingers ValueError.
+        ({"mass": "0.1"}, "the mass must be a number, got '0.1'"),
+        ({"margin": None}, "the friction margin must be a number, got None"),
+        ({"mu": "0.5"}, "mu must be a number, got '0.5'"),
+        ({"mass": True}, "the mass must be a number, got True"),
+        ({"fingers": ("a", "b", "c")}, "finger numbers must be integers, got ('a', 'b', 'c')"),
+        ({"fingers": (1, 2.5, 3)}, "finger numbers must be integers, got (1, 2.5, 3)"),
+    ],
+)
+def test_settings_of_the_wrong_type_are_input_errors(changes, message):
+    with pytest.raises(InputError) as raised:
+        cube_problem(**changes)
+    assert str(raised.value) == message
+
+
+def test_settings_are_checked_without_contacts():
+    check_settings(mu=0.5, center_of_mass=np.zeros(3), mass=0.2, f_max=np.inf)
+    for bad in ({"mass": -1.0}, {"f_min": 3.0, "f_max": 2.0}, {"cone_sides": 2}):
+        with pytest.raises(InputError):
+            check_settings(mu=0.5, center_of_mass=np.zeros(3), **{"mass": 0.2, **bad})
 
 
 @pytest.mark.parametrize(
