@@ -204,7 +204,7 @@ def solve_forces(
 
     When ``solver`` gives no acceptable answer, ``fallback`` (daqp; None: none) tries again.
     """
-    _check_installed(solver)
+    check_solver(solver)
     return _solve(problem, [(solver, _qpsolvers_backend(solver))], relax_margin, fallback)
 
 
@@ -267,7 +267,8 @@ class OsqpForceSolver:
         return (np.array(result.x) if found else None), str(result.info.status)
 
 
-def _check_installed(solver: str) -> None:
+def check_solver(solver: str) -> None:
+    """:class:`InputError` unless ``solver`` is an installed qpsolvers backend."""
     import qpsolvers
 
     if solver not in qpsolvers.available_solvers:
@@ -301,7 +302,7 @@ def _solve(
     when not verbose, which corrupted ``--json`` output.
     """
     if fallback is not None and fallback != solvers[0][0]:
-        _check_installed(fallback)
+        check_solver(fallback)
         solvers = [*solvers, (fallback, _qpsolvers_backend(fallback))]
     margins = [problem.margin] + ([0.0] if relax_margin and problem.margin > 0 else [])
     elapsed, attempts = 0.0, []

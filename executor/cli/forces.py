@@ -18,8 +18,7 @@ from pathlib import Path
 
 from executor.cli.common import read_plan
 from executor.cli.output import format_table, print_json
-from executor.json_fields import JsonFields
-from executor.plan_file import FINGERS, grasp_at, grasp_contacts, planned_grasps
+from executor.plan_forces import force_problem
 
 NOT_PRESSING = "n/a (f_n = 0)"
 """The ratio cell of a finger that does not press: margin / (mu f_n) has no value."""
@@ -66,54 +65,16 @@ def add_parser(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
-def problem_from_plan(document: dict, fields: JsonFields, index: int = 0, **overrides):
-    """The :class:`ForceProblem` of a plan's grasp ``index``, or None when it has no grasp."""
-    from executor.force_problem import ForceProblem
-
-    mu = fields.number(fields.field(document, "mu"), "'mu'")
-    obj = fields.field(document, "object")
-    com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
-    grasps = planned_grasps(document, fields)
-    if not grasps:
-        return None
-    contacts = grasp_contacts(fields, grasp_at(grasps, index, fields), f"grasps[{index}]")
-    options = {key: value for key, value in overrides.items() if value is not None}
-    resting = support_gravity(obj, fields)
-    if resting is not None:
-        options.setdefault("gravity", resting)
-    return ForceProblem(
-        contacts.points, contacts.normals, mu, com, fingers=tuple(FINGERS), **options
-    )
-
-
-def support_gravity(obj: dict, fields: JsonFields) -> list[float] | None:
-    """Gravity in the object frame with the object resting on its first support face.
-
-    Resting on a face turns its inward normal n up (fcgrasp.support.pose_on_face),
-    so gravity is -9.81 n; None (the QP's -z) for a plan without support faces.
-    """
-    from executor.grasp_map import STANDARD_GRAVITY
-
-    support = obj.get("support_faces") or []
-    if not support:
-        return None
-    face_id = fields.integer(support[0], "object.support_faces[0]")
-    for k, face in enumerate(fields.objects(obj.get("faces", []), "object.faces")):
-        if face.get("id") == face_id:
-            normal = fields.vector(fields.field(face, "normal", f"object.faces[{k}]"), 3, "normal")
-            return [abs(STANDARD_GRAVITY[2]) * -value for value in normal]
-    raise fields.error("object.support_faces[0]", "the id of one of object.faces", face_id)
-
-
 def run(args: argparse.Namespace) -> int:
     from executor.capacity import grasp_capacity
     from executor.forces import solve_forces
 
+    _check_options(args)
     document, fields = read_plan(args.plan)
-    problem = problem_from_plan(
+    problem = force_problem(
         document,
-        fields,
         args.grasp,
+        fields,
         mass=args.mass,
         external_wrench=args.wrench,
         gravity=args.gravity,
@@ -124,7 +85,6 @@ def run(args: argparse.Namespace) -> int:
     )
     if problem is None:
         return _no_grasp(args)
-    _check_outputs(args)
     solution = solve_forces(problem, solver=args.solver)
     capacity = None
     if solution.ok and (args.capacity or args.plot):
@@ -145,9 +105,12 @@ def exit_code(solution) -> int:
     return {"optimal": 0, "infeasible": 1}.get(solution.status, EXIT_CRASHED)
 
 
-def _check_outputs(args: argparse.Namespace) -> None:
-    """--directions in range and a --plot file that can be written, before any solving."""
+def _check_options(args: argparse.Namespace) -> None:
+    """The solver, --directions and a --plot file that can be written, before any solving."""
+    from executor.forces import check_solver
     from fcgrasp.errors import InputError
+
+    check_solver(args.solver)
 
     if not MIN_DIRECTIONS <= args.directions <= MAX_DIRECTIONS:
         raise InputError(
@@ -164,6 +127,24 @@ def _check_outputs(args: argparse.Namespace) -> None:
             picture_format(args.plot)
         except InputError as error:
             raise InputError(f"--plot {error}") from None
+        _probe_writable(args.plot)
+
+
+def _probe_writable(path: Path) -> None:
+    """InputError unless ``path`` can be opened for writing; a file made by the probe is removed.
+
+    Permission bits cannot tell (root writes into a read-only directory, not into /proc).
+    """
+    from fcgrasp.errors import InputError
+
+    existed = path.exists()
+    try:
+        with open(path, "ab"):
+            pass
+    except OSError as error:
+        raise InputError(f"--plot {path}: cannot write ({error.strerror or error})") from None
+    if not existed:
+        path.unlink()
 
 
 def _plot(capacity, path: Path) -> None:

@@ -122,6 +122,60 @@ def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
     assert code == 1 and document["reason"] == "the plan has no grasp"
 
 
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--mass", "-5"], "the mass must be a non-negative number of kg, got -5.0"),
+        (["--f-min", "3", "--f-max", "2"], "f_min 3 N exceeds f_max 2 N"),
+        (["--grasp", "1"], "--grasp 1: the plan has 0 grasp(s)"),
+        (["--solver", "nope"], "QP solver 'nope' is not installed"),
+        (["--plot", "absent/c.png"], "absent is not an existing directory"),
+    ],
+)
+def test_plan_without_a_grasp_still_checks_the_input(tmp_path, capsys, argv, message):
+    # A plan without a grasp exited 1 "the plan has no grasp" whatever the rest said.
+    argv = [str(tmp_path / a) if a.startswith("absent") else a for a in argv]
+    code = main(["forces", str(write_plan(tmp_path, grasp=None)), "--mass", "0.1", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+def test_plot_path_that_cannot_be_created_is_exit_2_before_solving(tmp_path, capsys):
+    # Permission bits do not tell (root writes anywhere but in /proc): the path is tried.
+    for grasp in ("default", None):
+        argv = ["forces", str(write_plan(tmp_path, grasp=grasp)), "--mass", "0.1"]
+        assert main([*argv, "--plot", "/proc/fcgrasp-capacity.png"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("fcgrasp: error: --plot /proc/fcgrasp-capacity.png: cannot write")
+    plot = tmp_path / "kept-out.png"
+    assert main([*argv, "--plot", str(plot)]) == 1 and not plot.exists()  # the probe cleans up
+
+
+@pytest.mark.parametrize("normal", [[0, 0, 2], [0, 0, 0.5]])
+def test_support_face_gravity_is_9_81_whatever_the_normals_length(tmp_path, capsys, normal):
+    # [0, 0, 2] doubled g and [0, 0, 0] made the object weightless, silently.
+    obj = {
+        "center_of_mass": [0, 0, 0],
+        "support_faces": [4],
+        "faces": [{"id": 4, "normal": normal}],
+    }
+    code, document = run_json(capsys, write_plan(tmp_path, object=obj), "--mass", 0.2)
+    assert code == 0 and document["gravity"] == [0.0, 0.0, -9.81]
+
+
+def test_support_face_without_a_direction_is_exit_2(tmp_path, capsys):
+    obj = {
+        "center_of_mass": [0, 0, 0],
+        "support_faces": [4],
+        "faces": [{"id": 4, "normal": [0, 0, 0]}],
+    }
+    code = main(["forces", str(write_plan(tmp_path, object=obj)), "--mass", "0.2"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert "object.faces[0].normal must be a non-zero finite normal, got [0.0, 0.0, 0.0]" in err
+
+
 def test_text_table_lists_the_fingers(tmp_path, capsys):
     code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--solver", "daqp"])
     out = capsys.readouterr().out
