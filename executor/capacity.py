@@ -24,6 +24,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from executor.force_problem import ConstraintMatrices, ForceProblem, constraint_matrices
+from fcgrasp.errors import InputError
 
 DEFAULT_DIRECTIONS = 64
 
@@ -175,14 +176,33 @@ class CapacityResult:
         }
 
 
+def _directions(directions) -> np.ndarray:
+    """(n, 3) unit directions from a count or from vectors, or :class:`InputError`."""
+    if isinstance(directions, bool):
+        raise InputError(f"capacity directions must be a count or vectors, got {directions!r}")
+    if isinstance(directions, int | np.integer):
+        if directions < 1:
+            raise InputError(f"the capacity needs at least 1 direction, got {directions}")
+        return fibonacci_sphere(int(directions))
+    try:
+        vectors = np.asarray(directions, dtype=float).reshape(-1, 3)
+    except (TypeError, ValueError):
+        raise InputError("capacity directions must be 3-vectors of numbers") from None
+    lengths = np.linalg.norm(vectors, axis=1)
+    if not len(vectors) or not (np.isfinite(lengths).all() and (lengths > 0).all()):
+        raise InputError("capacity directions must be non-zero finite 3-vectors")
+    return vectors / lengths[:, None]
+
+
 def grasp_capacity(
     problem: ForceProblem, directions: int | np.ndarray = DEFAULT_DIRECTIONS
 ) -> CapacityResult:
-    """Force and torque capacity over a Fibonacci sphere of directions (or given unit vectors)."""
-    if isinstance(directions, int | np.integer):
-        directions = fibonacci_sphere(int(directions))
-    directions = np.asarray(directions, dtype=float).reshape(-1, 3)
-    directions = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    """Force and torque capacity over a Fibonacci sphere of directions (or given vectors).
+
+    Given vectors are normalised; a count below 1, no vectors, or a zero or non-finite
+    vector is an :class:`InputError`.
+    """
+    directions = _directions(directions)
     matrices = constraint_matrices(problem, 0.0)
     scale = limit_scale(problem)
     holds = scale is not None and scale <= 1.0 + 1e-9

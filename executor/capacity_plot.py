@@ -44,14 +44,19 @@ def plot_capacity(result: CapacityResult, path: str | Path, title: str | None = 
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
-    from scipy.spatial import ConvexHull
+    from scipy.spatial import ConvexHull, QhullError
 
     picture = picture_format(path)
     if not result.holds_load:
         raise InputError("the grasp cannot hold its load: there is no capacity to plot")
     if len(result.directions) < 4:
         raise InputError("a capacity plot needs at least 4 directions")
-    triangles = ConvexHull(result.directions).simplices
+    try:
+        triangles = ConvexHull(result.directions).simplices
+    except QhullError:
+        raise InputError(
+            "a capacity plot needs directions around the sphere; these lie in one plane"
+        ) from None
     figure = Figure(figsize=(11, 5.2), dpi=110)
     FigureCanvasAgg(figure)
     panels = (

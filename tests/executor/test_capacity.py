@@ -94,6 +94,31 @@ def test_fibonacci_directions_are_unit_deterministic_and_spread():
     assert np.abs(directions.mean(axis=0)).max() < 0.05  # balanced over the sphere
 
 
+@pytest.mark.parametrize(
+    ("directions", "message"),
+    [
+        # A count of 0 and zero or NaN vectors raised numpy's or linprog's ValueError.
+        (0, "at least 1 direction, got 0"),
+        (True, "a count or vectors"),
+        (np.zeros((2, 3)), "non-zero finite 3-vectors"),
+        ([[np.nan, 0, 1]], "non-zero finite 3-vectors"),
+        (np.zeros((0, 3)), "non-zero finite 3-vectors"),
+        ([[1, 0]], "3-vectors of numbers"),
+    ],
+)
+def test_bad_directions_are_input_errors(directions, message):
+    with pytest.raises(InputError, match=message):
+        grasp_capacity(cube_problem(), directions)
+
+
+def test_plot_of_coplanar_directions_is_an_input_error(tmp_path):
+    # Qhull's QhullError came out raw.
+    angles = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    ring = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(6)])
+    with pytest.raises(InputError, match="lie in one plane"):
+        plot_capacity(grasp_capacity(cube_problem(), ring), tmp_path / "ring.png")
+
+
 def test_plot_writes_a_png(tmp_path):
     path = plot_capacity(grasp_capacity(cube_problem(), 12), tmp_path / "capacity.png")
     data = path.read_bytes()

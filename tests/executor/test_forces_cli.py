@@ -10,6 +10,9 @@ import numpy as np
 import pytest
 
 from executor.cli import main
+from executor.forces import solve_forces
+from executor.plan_forces import force_problem
+from fcgrasp.errors import InputError
 
 A = 0.05
 CONTACTS = [
@@ -174,6 +177,19 @@ def test_support_face_without_a_direction_is_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1
     assert "object.faces[0].normal must be a non-zero finite normal, got [0.0, 0.0, 0.0]" in err
+
+
+def test_a_script_builds_the_clis_problem_from_the_plan(tmp_path, capsys):
+    # Scripts had to call executor.cli.forces.problem_from_plan (the CLI's private helper).
+    path = write_plan(tmp_path)
+    problem = force_problem(json.loads(path.read_text()), mass=0.2, f_max=15.0)
+    _, document = run_json(capsys, path, "--mass", 0.2, "--f-max", 15)
+    forces = [f["force"] for f in document["fingers"]]
+    np.testing.assert_allclose(solve_forces(problem).forces, forces, atol=1e-12)
+    assert problem.fingers == (1, 2, 3) and problem.f_max.tolist() == [15.0] * 3
+    assert force_problem(json.loads(write_plan(tmp_path, grasp=None).read_text()), mass=1) is None
+    with pytest.raises(InputError, match="plan: missing key 'mu'"):
+        force_problem({"object": {}}, mass=0.2)
 
 
 def test_text_table_lists_the_fingers(tmp_path, capsys):
