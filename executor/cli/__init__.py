@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 import warnings
 
@@ -29,8 +30,24 @@ EXIT_INTERRUPTED = 130
 """128 + SIGINT, as a shell reports a command stopped by Ctrl-C."""
 
 
+NEGATIVE_NUMBER = re.compile(
+    r"^-(?:\d+\.?\d*|\.\d+)(?:e[-+]?\d+)?$|^-(?:inf|infinity|nan)$", re.IGNORECASE
+)
+"""What argparse must read as a negative number, not an option: -5, -.5, -1e4, -9.81e0, -inf."""
+
+
 class _OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose usage errors are one line on stderr and exit 2."""
+    """An argument parser whose usage errors are one line on stderr and exit 2.
+
+    Negative numbers in scientific notation and -inf are values (``--wrench 0 0 -1e4 0 0 0``,
+    ``--f-max -inf``): argparse's own pattern takes only -5 and -.5 and read the others as
+    unknown options ("expected 6 arguments"). It keeps that pattern in the private attribute
+    ``_negative_number_matcher`` (Python 3.10 to 3.13), so this widens it; a test checks it.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> None:  # type: ignore[override]
         sys.stderr.write(f"{self.prog}: error: {message}\n")

@@ -103,6 +103,34 @@ def test_osqps_native_prints_stay_out_of_the_json(tmp_path, capfd):
     assert strict_json(captured.out)["status"] == "optimal" and captured.err == ""
 
 
+@pytest.mark.parametrize(
+    ("argv", "key", "value"),
+    [
+        (["--wrench", "0", "0", "-1e-1", "0", "0", "-2E-3"], "external_wrench",
+         [0, 0, -0.1, 0, 0, -0.002]),
+        (["--gravity", "0", "0", "-9.81e0"], "gravity", [0, 0, -9.81]),
+        (["--gravity", "-.5", "0", "-9.81"], "gravity", [-0.5, 0, -9.81]),
+    ],
+)  # fmt: skip
+def test_negative_numbers_in_any_notation_are_values(tmp_path, capsys, argv, key, value):
+    # argparse read -1e-1 and -9.81e0 as options: "expected 6 arguments".
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", 0.2, *argv)
+    assert code == 0 and document[key] == value
+
+
+def test_minus_inf_is_a_value_and_an_option_is_still_an_option(tmp_path, capsys):
+    from executor.cli import build_parser
+
+    # The widened pattern lives in argparse's private _negative_number_matcher: still read?
+    forces = build_parser()._subparsers._group_actions[0].choices["forces"]
+    assert forces._negative_number_matcher.match("-1e4")
+    assert main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "-inf"]) == 2
+    assert "argument" not in capsys.readouterr().err  # refused by the QP's check, not argparse
+    with pytest.raises(SystemExit) as raised:
+        main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "-e4"])
+    assert raised.value.code == 2 and "unrecognized arguments: -e4" in capsys.readouterr().err
+
+
 def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
     code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "1"])
     out = capsys.readouterr().out
