@@ -8,6 +8,11 @@ direction of the inscribed 8-sided pyramid in both fingers' frames, so the
 pyramid reaches the round cone there). Hence
 
     capacity(−z) = 2 μ f_max − m g,     capacity(+z) = 2 μ f_max + m g.
+
+With f_min > 0 the thumb pushes f_min along +y, which the fingers' friction
+balances (−f_min/2 each along y): at full friction along z that tangent lies
+on the pyramid face next to the z vertex, which gives up (f_min/2) tan(π/8)
+per finger, so both capacities drop by f_min tan(π/8).
 """
 
 from __future__ import annotations
@@ -33,13 +38,17 @@ def cube_problem(**changes) -> ForceProblem:
     return ForceProblem(CUBE_POINTS, CUBE_NORMALS, center_of_mass=np.zeros(3), **options)
 
 
-def test_vertical_capacity_matches_the_closed_form():
-    problem = cube_problem()
+@pytest.mark.parametrize("f_min", [0.0, 0.5, 2.0])
+def test_vertical_capacity_matches_the_closed_form(f_min):
+    # With f_min > 0 the fingers' friction also balances the thumb's push f_min: along the
+    # face next to the z vertex that costs f_min tan(π/8) (docs/forces.md said "exactly
+    # 2 μ f_max ∓ m g" for any f_min).
+    problem = cube_problem(f_min=f_min)
     result = grasp_capacity(problem, np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]))
-    weight = 0.2 * 9.81
+    weight, thumb = 0.2 * 9.81, f_min * np.tan(np.pi / 8)
     # The LP's pyramid is shrunk by 1e-6 (MARGIN_FLOOR): hence the tolerance.
-    assert result.force[0] == pytest.approx(2 * 0.5 * 20.0 - weight, rel=1e-5)
-    assert result.force[1] == pytest.approx(2 * 0.5 * 20.0 + weight, rel=1e-5)
+    assert result.force[0] == pytest.approx(2 * 0.5 * 20.0 - thumb - weight, rel=1e-5)
+    assert result.force[1] == pytest.approx(2 * 0.5 * 20.0 - thumb + weight, rel=1e-5)
     assert result.holds_load
 
 
