@@ -12,8 +12,8 @@ mirror-symmetric in x, so the (unique) least-norm forces are symmetric:
 x-torque forces the thumb's z-part to 0, y-torque makes the fingers' z-parts
 equal. N is the smallest normal force that keeps the tangential part
 t = (−f_min/2, m g/2) inside the pyramid of μ_s = (1 − ρ) μ. In finger 1's
-contact frame (t1 = −z, t2 = y) t lies just past the pyramid vertex at 180°
-(an even m puts a vertex there), on the face at φ = π + π/m:
+contact frame (t1 = z, t2 = −y) t lies just past the pyramid vertex at 0°
+(every m puts a vertex there), on the face at φ = π/m:
 
     (m g/2) cos(π/m) + (f_min/2) sin(π/m) = μ_s cos(π/m) N
     N = (m g/2 + (f_min/2) tan(π/m)) / μ_s        (finger 2 by the mirror)
@@ -27,6 +27,8 @@ import pytest
 from executor.capacity import grasp_capacity
 from executor.force_problem import MARGIN_FLOOR, ForceProblem, check_settings
 from executor.forces import OsqpForceSolver, solve_forces
+from executor.grasp_map import contact_frames, pyramid_faces
+from fcgrasp.closure import contact_wrenches
 from fcgrasp.errors import InputError
 
 A = 0.05
@@ -87,6 +89,24 @@ def test_cube_forces_match_the_closed_form(mass, mu, margin, f_min, sides, solve
     )
     assert equilibrium_error(problem, solution.forces) < 1e-6
     assert solution.residual < 1e-6
+
+
+@pytest.mark.parametrize("sides", [3, 5, 8])
+def test_pyramid_edges_are_the_closure_tests_cone_edges(sides):
+    # grasp_map used t1 = e × n, fcgrasp.closure t1 = n × e: the same edges only for even m.
+    rng = np.random.default_rng(sides)
+    normals = np.vstack([np.eye(3), -np.eye(3), [[1, 1, 0], [1, 1, 1]], rng.normal(size=(6, 3))])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    mu = 0.4
+    closure = contact_wrenches(np.zeros_like(normals), normals, mu, np.zeros(3), 1.0, sides)
+    frames = contact_frames(normals)
+    angles = 2 * np.pi * np.arange(sides) / sides
+    local = np.column_stack([mu * np.cos(angles), mu * np.sin(angles), np.ones(sides)])
+    edges = np.einsum("kij,mj->kmi", frames, local).reshape(-1, 3)
+    np.testing.assert_allclose(edges, closure[:, :3], atol=1e-12)
+    # ... and they are the pyramid's: each edge lies on two of its faces, inside the rest.
+    faces = pyramid_faces(mu, sides) @ local.T
+    assert np.all(faces <= 1e-12) and np.all((np.abs(faces) < 1e-12).sum(axis=0) == 2)
 
 
 def test_solution_reports_the_contact_frame_parts_and_margins():
