@@ -131,7 +131,11 @@ def resistible_magnitude(
 
 @dataclass(frozen=True, eq=False)
 class CapacityResult:
-    """Per direction: the extra force (N) and torque (N·m) the grasp resists."""
+    """Per direction: the extra force (N) and torque (N·m) the grasp resists.
+
+    ``limit_scale`` is λ of :func:`limit_scale`, None when the load cannot be held at any
+    λ or when no finger has a finite f_max.
+    """
 
     directions: np.ndarray
     force: np.ndarray
@@ -155,12 +159,14 @@ class CapacityResult:
         return [[d, f, t] for d, f, t in zip(self.directions, self.force, self.torque, strict=True)]
 
     def as_dict(self) -> dict:
-        """JSON fields (capacities of inf become null)."""
+        """JSON fields (capacities of inf become null, and the weakest direction when all are)."""
 
         def finite(values):
             return [float(v) if np.isfinite(v) else None for v in values]
 
-        weakest_f, weakest_t = int(np.argmin(self.force)), int(np.argmin(self.torque))
+        def weakest(values):  # no weakest direction when every one is unbounded
+            return self.directions[int(np.argmin(values))] if np.isfinite(values).any() else None
+
         return {
             "definition": "largest extra force (N) / torque about the centre of mass (N*m) "
             "along each direction held within the friction pyramids (no margin) and f_min..f_max",
@@ -170,9 +176,9 @@ class CapacityResult:
             "force": finite(self.force),
             "torque": finite(self.torque),
             "min_force": finite([self.min_force])[0],
-            "min_force_direction": self.directions[weakest_f],
+            "min_force_direction": weakest(self.force),
             "min_torque": finite([self.min_torque])[0],
-            "min_torque_direction": self.directions[weakest_t],
+            "min_torque_direction": weakest(self.torque),
         }
 
 
@@ -206,6 +212,8 @@ def grasp_capacity(
     matrices = constraint_matrices(problem, 0.0)
     scale = limit_scale(problem)
     holds = scale is not None and scale <= 1.0 + 1e-9
+    if not np.isfinite(problem.f_max).any():
+        scale = None  # no finger has a limit to scale: λ is meaningless (the LP gave 0)
     zeros = np.zeros(3)
     force = np.zeros(len(directions))
     torque = np.zeros(len(directions))

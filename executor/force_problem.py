@@ -192,7 +192,7 @@ def _settings(source, k: int) -> dict:
     )
     if not load <= MAX_LOAD:
         raise InputError(
-            f"the load (weight and external wrench) reaches {load:.3g} N or N*m; "
+            f"the load (weight and external wrench) reaches {load:.10g} N or N*m; "
             f"the force QP takes at most {MAX_LOAD:g}"
         )
     if not (np.isfinite(values["margin"]) and 0.0 <= values["margin"] < 1.0):
@@ -213,7 +213,7 @@ def _limits(f_min, f_max, fingers: tuple[int, ...]) -> dict:
     if (f_max <= 0).any():
         raise InputError(f"f_max must be positive, got {_newtons(f_max)}")
     over = np.flatnonzero(f_min > f_max)
-    if over.size and np.ptp(f_min) == 0 and np.ptp(f_max) == 0:
+    if over.size and _uniform(f_min) and _uniform(f_max):
         raise InputError(f"f_min {f_min[0]:g} N exceeds f_max {f_max[0]:g} N")
     if over.size:
         pairs = ", ".join(
@@ -230,8 +230,13 @@ def _number(value, what: str) -> float:
     return float(value)
 
 
+def _uniform(values: np.ndarray) -> bool:
+    """All equal (np.ptp is NaN for [inf, inf] and [-inf, -inf])."""
+    return bool(np.all(values == values[0]))
+
+
 def _newtons(values: np.ndarray) -> str:
     """Per-finger forces as one number when all are equal ("20 N"), else a list."""
-    if np.ptp(values) == 0:
+    if _uniform(values):
         return f"{values[0]:g} N"
     return "[" + ", ".join(f"{v:g}" for v in values) + "] N"

@@ -6,7 +6,8 @@ reach`` reports). Solves the force QP (least squeeze with a friction margin,
 docs/forces.md) in the plan's object frame, with gravity along the outward
 normal of the plan's support face (the object resting on it, as reach and run
 place it; −z without one) unless ``--gravity`` is given. ``--capacity`` adds
-the force-distribution analysis, ``--plot`` writes its picture. Exit 0 with
+the force-distribution analysis to the output, ``--plot`` writes its picture
+(with or without ``--capacity``). Exit 0 with
 forces, 1 when none exist (or the plan has no grasp), 2 on bad input, 3 when the
 solvers failed on a problem that has forces (an internal failure, not an answer).
 """
@@ -91,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
         capacity = grasp_capacity(problem, args.directions)
         if args.plot:
             _plot(capacity, args.plot)
+    capacity = capacity if args.capacity else None  # --plot alone draws, --capacity prints
     if args.json:
         print_json({**solution.as_dict(), "capacity": capacity and capacity.as_dict()})
     else:

@@ -88,7 +88,21 @@ def test_f_max_inf_is_no_limit_and_null_in_json(tmp_path, capsys):
     assert main([*argv, "--capacity", "--directions", "8", "--json"]) == 0
     document = strict_json(capsys.readouterr().out)
     assert document["f_max"] == [None, None, None] and document["f_min"] == [0.5, 0.5, 0.5]
-    assert document["capacity"]["min_force"] is None  # unbounded: no finite force breaks it
+    capacity = document["capacity"]
+    assert capacity["min_force"] is None  # unbounded: no finite force breaks it
+    # limit_scale was 0.0 and a "weakest" direction was named among unbounded ones.
+    assert capacity["limit_scale"] is None and capacity["min_force_direction"] is None
+    assert capacity["holds_load"] is True
+
+
+def test_plot_alone_draws_without_printing_the_capacity(tmp_path, capsys):
+    plot = tmp_path / "c.png"
+    argv = ["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--directions", "8"]
+    assert main([*argv, "--plot", str(plot)]) == 0
+    out = capsys.readouterr().out
+    assert plot.exists() and "direction" not in out and out.count("\n") == 7  # + "plot: ..."
+    code, document = run_json(capsys, *argv[1:], "--plot", plot)
+    assert code == 0 and document["capacity"] is None
 
 
 def test_osqps_native_prints_stay_out_of_the_json(tmp_path, capfd):
@@ -248,6 +262,10 @@ def test_text_table_of_a_finger_that_does_not_press(tmp_path, capsys):
         # Against the default f_max: the message blamed f_max and gave only its values.
         ({}, ["--f-min", "30"], "fcgrasp: error: f_min 30 N exceeds f_max 20 N\n"),
         ({}, ["--f-max", "-1"], "f_max must be positive, got -1 N"),
+        # np.ptp of [-inf, -inf, -inf] is NaN: "got [-inf, -inf, -inf] N".
+        ({}, ["--f-max=-inf"], "fcgrasp: error: f_max must be positive, got -inf N\n"),
+        # "reaches 1e+06 N ... at most 1e+06" for a load just above the limit.
+        ({}, ["--wrench", "1000000.981", "0", "0", "0", "0", "0"], "reaches 1000000.981 N"),
         ({}, ["--solver", "nope"], "not installed"),
         ({}, ["--directions", "2", "--capacity"], "--directions"),
         # JSON numbers only: "0.5" and true were converted to 0.5 and 1.0.
