@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from executor.cli import main
+from executor.cli.output import to_jsonable
 from executor.forces import solve_forces
 from executor.plan_forces import force_problem
 from fcgrasp.errors import InputError
@@ -80,6 +81,17 @@ def strict_json(text: str):
         raise ValueError(f"{name} is not JSON")
 
     return json.loads(text, parse_constant=refuse)
+
+
+def test_json_keeps_twelve_significant_digits_not_twelve_decimals(tmp_path, capsys):
+    # round(value, 12) printed a residual of 3.9e-16 N and a mass of 1e-13 kg as 0.0.
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", "1e-13", "--f-min", "0")
+    assert code == 0 and document["mass"] == 1e-13
+    weight = document["fingers"][0]["force"][2] + document["fingers"][1]["force"][2]
+    assert weight == pytest.approx(1e-13 * 9.81, rel=1e-9)
+    assert to_jsonable([np.float64(1 / 3), -0.0, 3.9e-16, 123456789.123456789]) == [
+        0.333333333333, 0.0, 3.9e-16, 123456789.123,
+    ]  # fmt: skip
 
 
 def test_f_max_inf_is_no_limit_and_null_in_json(tmp_path, capsys):
