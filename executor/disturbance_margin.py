@@ -17,7 +17,7 @@ that some fingertip forces balance on top of the weight:
   upper bound for every controller.
 
 A finger whose QP normal force is solver dust (below
-:data:`executor.forces.SOLVER_DUST`, with ``f_min`` 0) does not press: held at
+:data:`executor.force_solution.SOLVER_DUST`, with ``f_min`` 0) does not press: held at
 its force it can push nothing, so the squeeze problem leaves it out (its
 normal force may be a rounding −2e-17 N, which no limit accepts).
 
@@ -35,7 +35,7 @@ import numpy as np
 
 from executor.capacity import resistible_magnitude
 from executor.force_problem import ForceProblem, constraint_matrices
-from executor.forces import SOLVER_DUST
+from executor.force_solution import SOLVER_DUST
 
 
 def _load(problem: ForceProblem | None, direction: np.ndarray) -> float | None:

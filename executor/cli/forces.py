@@ -210,7 +210,7 @@ def _clean(value):
     """Round solver dust (|x| < SOLVER_DUST, 1e-9 N) to zero for the text table."""
     import numpy as np
 
-    from executor.forces import SOLVER_DUST
+    from executor.force_solution import SOLVER_DUST
 
     cleaned = np.where(np.abs(value) < SOLVER_DUST, 0.0, value)
     return cleaned if cleaned.ndim else float(cleaned)
