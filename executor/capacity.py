@@ -24,6 +24,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from executor.force_problem import ConstraintMatrices, ForceProblem, constraint_matrices
+from fcgrasp.errors import InputError
 
 DEFAULT_DIRECTIONS = 64
 
@@ -130,7 +131,11 @@ def resistible_magnitude(
 
 @dataclass(frozen=True, eq=False)
 class CapacityResult:
-    """Per direction: the extra force (N) and torque (N·m) the grasp resists."""
+    """Per direction: the extra force (N) and torque (N·m) the grasp resists.
+
+    ``limit_scale`` is λ of :func:`limit_scale`, None when the load cannot be held at any
+    λ or when no finger has a finite f_max.
+    """
 
     directions: np.ndarray
     force: np.ndarray
@@ -154,12 +159,14 @@ class CapacityResult:
         return [[d, f, t] for d, f, t in zip(self.directions, self.force, self.torque, strict=True)]
 
     def as_dict(self) -> dict:
-        """JSON fields (capacities of inf become null)."""
+        """JSON fields (capacities of inf become null, and the weakest direction when all are)."""
 
         def finite(values):
             return [float(v) if np.isfinite(v) else None for v in values]
 
-        weakest_f, weakest_t = int(np.argmin(self.force)), int(np.argmin(self.torque))
+        def weakest(values):  # no weakest direction when every one is unbounded
+            return self.directions[int(np.argmin(values))] if np.isfinite(values).any() else None
+
         return {
             "definition": "largest extra force (N) / torque about the centre of mass (N*m) "
             "along each direction held within the friction pyramids (no margin) and f_min..f_max",
@@ -169,23 +176,44 @@ class CapacityResult:
             "force": finite(self.force),
             "torque": finite(self.torque),
             "min_force": finite([self.min_force])[0],
-            "min_force_direction": self.directions[weakest_f],
+            "min_force_direction": weakest(self.force),
             "min_torque": finite([self.min_torque])[0],
-            "min_torque_direction": self.directions[weakest_t],
+            "min_torque_direction": weakest(self.torque),
         }
+
+
+def _directions(directions) -> np.ndarray:
+    """(n, 3) unit directions from a count or from vectors, or :class:`InputError`."""
+    if isinstance(directions, bool):
+        raise InputError(f"capacity directions must be a count or vectors, got {directions!r}")
+    if isinstance(directions, int | np.integer):
+        if directions < 1:
+            raise InputError(f"the capacity needs at least 1 direction, got {directions}")
+        return fibonacci_sphere(int(directions))
+    try:
+        vectors = np.asarray(directions, dtype=float).reshape(-1, 3)
+    except (TypeError, ValueError):
+        raise InputError("capacity directions must be 3-vectors of numbers") from None
+    lengths = np.linalg.norm(vectors, axis=1)
+    if not len(vectors) or not (np.isfinite(lengths).all() and (lengths > 0).all()):
+        raise InputError("capacity directions must be non-zero finite 3-vectors")
+    return vectors / lengths[:, None]
 
 
 def grasp_capacity(
     problem: ForceProblem, directions: int | np.ndarray = DEFAULT_DIRECTIONS
 ) -> CapacityResult:
-    """Force and torque capacity over a Fibonacci sphere of directions (or given unit vectors)."""
-    if isinstance(directions, int | np.integer):
-        directions = fibonacci_sphere(int(directions))
-    directions = np.asarray(directions, dtype=float).reshape(-1, 3)
-    directions = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    """Force and torque capacity over a Fibonacci sphere of directions (or given vectors).
+
+    Given vectors are normalised; a count below 1, no vectors, or a zero or non-finite
+    vector is an :class:`InputError`.
+    """
+    directions = _directions(directions)
     matrices = constraint_matrices(problem, 0.0)
     scale = limit_scale(problem)
     holds = scale is not None and scale <= 1.0 + 1e-9
+    if not np.isfinite(problem.f_max).any():
+        scale = None  # no finger has a limit to scale: λ is meaningless (the LP gave 0)
     zeros = np.zeros(3)
     force = np.zeros(len(directions))
     torque = np.zeros(len(directions))

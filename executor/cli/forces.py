@@ -6,8 +6,10 @@ reach`` reports). Solves the force QP (least squeeze with a friction margin,
 docs/forces.md) in the plan's object frame, with gravity along the outward
 normal of the plan's support face (the object resting on it, as reach and run
 place it; −z without one) unless ``--gravity`` is given. ``--capacity`` adds
-the force-distribution analysis, ``--plot`` writes its picture. Exit 0 with
-forces, 1 when none exist (or the plan has no grasp), 2 on bad input.
+the force-distribution analysis to the output, ``--plot`` writes its picture
+(with or without ``--capacity``). Exit 0 with
+forces, 1 when none exist (or the plan has no grasp), 2 on bad input, 3 when the
+solvers failed on a problem that has forces (an internal failure, not an answer).
 """
 
 from __future__ import annotations
@@ -17,8 +19,7 @@ from pathlib import Path
 
 from executor.cli.common import read_plan
 from executor.cli.output import format_table, print_json
-from executor.json_fields import JsonFields
-from executor.plan_file import FINGERS, grasp_at, grasp_contacts, planned_grasps
+from executor.plan_forces import force_problem
 
 NOT_PRESSING = "n/a (f_n = 0)"
 """The ratio cell of a finger that does not press: margin / (mu f_n) has no value."""
@@ -65,54 +66,16 @@ def add_parser(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
-def problem_from_plan(document: dict, fields: JsonFields, index: int = 0, **overrides):
-    """The :class:`ForceProblem` of a plan's grasp ``index``, or None when it has no grasp."""
-    from executor.force_problem import ForceProblem
-
-    mu = fields.number(fields.field(document, "mu"), "'mu'")
-    obj = fields.field(document, "object")
-    com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
-    grasps = planned_grasps(document, fields)
-    if not grasps:
-        return None
-    contacts = grasp_contacts(fields, grasp_at(grasps, index, fields), f"grasps[{index}]")
-    options = {key: value for key, value in overrides.items() if value is not None}
-    resting = support_gravity(obj, fields)
-    if resting is not None:
-        options.setdefault("gravity", resting)
-    return ForceProblem(
-        contacts.points, contacts.normals, mu, com, fingers=tuple(FINGERS), **options
-    )
-
-
-def support_gravity(obj: dict, fields: JsonFields) -> list[float] | None:
-    """Gravity in the object frame with the object resting on its first support face.
-
-    Resting on a face turns its inward normal n up (fcgrasp.support.pose_on_face),
-    so gravity is -9.81 n; None (the QP's -z) for a plan without support faces.
-    """
-    from executor.grasp_map import STANDARD_GRAVITY
-
-    support = obj.get("support_faces") or []
-    if not support:
-        return None
-    face_id = fields.integer(support[0], "object.support_faces[0]")
-    for k, face in enumerate(fields.objects(obj.get("faces", []), "object.faces")):
-        if face.get("id") == face_id:
-            normal = fields.vector(fields.field(face, "normal", f"object.faces[{k}]"), 3, "normal")
-            return [abs(STANDARD_GRAVITY[2]) * -value for value in normal]
-    raise fields.error("object.support_faces[0]", "the id of one of object.faces", face_id)
-
-
 def run(args: argparse.Namespace) -> int:
     from executor.capacity import grasp_capacity
     from executor.forces import solve_forces
 
+    _check_options(args)
     document, fields = read_plan(args.plan)
-    problem = problem_from_plan(
+    problem = force_problem(
         document,
-        fields,
         args.grasp,
+        fields,
         mass=args.mass,
         external_wrench=args.wrench,
         gravity=args.gravity,
@@ -123,23 +86,33 @@ def run(args: argparse.Namespace) -> int:
     )
     if problem is None:
         return _no_grasp(args)
-    _check_outputs(args)
     solution = solve_forces(problem, solver=args.solver)
     capacity = None
     if solution.ok and (args.capacity or args.plot):
         capacity = grasp_capacity(problem, args.directions)
         if args.plot:
             _plot(capacity, args.plot)
+    capacity = capacity if args.capacity else None  # --plot alone draws, --capacity prints
     if args.json:
         print_json({**solution.as_dict(), "capacity": capacity and capacity.as_dict()})
     else:
         _print_text(solution, capacity, args.plot)
-    return 0 if solution.ok else 1
+    return exit_code(solution)
 
 
-def _check_outputs(args: argparse.Namespace) -> None:
-    """--directions in range and a --plot file that can be written, before any solving."""
+def exit_code(solution) -> int:
+    """0 forces found, 1 none exist (infeasible), 3 the solvers failed (batch's EXIT_CRASHED)."""
+    from executor.batch import EXIT_CRASHED
+
+    return {"optimal": 0, "infeasible": 1}.get(solution.status, EXIT_CRASHED)
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """The solver, --directions and a --plot file that can be written, before any solving."""
+    from executor.forces import check_solver
     from fcgrasp.errors import InputError
+
+    check_solver(args.solver)
 
     if not MIN_DIRECTIONS <= args.directions <= MAX_DIRECTIONS:
         raise InputError(
@@ -156,6 +129,24 @@ def _check_outputs(args: argparse.Namespace) -> None:
             picture_format(args.plot)
         except InputError as error:
             raise InputError(f"--plot {error}") from None
+        _probe_writable(args.plot)
+
+
+def _probe_writable(path: Path) -> None:
+    """InputError unless ``path`` can be opened for writing; a file made by the probe is removed.
+
+    Permission bits cannot tell (root writes into a read-only directory, not into /proc).
+    """
+    from fcgrasp.errors import InputError
+
+    existed = path.exists()
+    try:
+        with open(path, "ab"):
+            pass
+    except OSError as error:
+        raise InputError(f"--plot {path}: cannot write ({error.strerror or error})") from None
+    if not existed:
+        path.unlink()
 
 
 def _plot(capacity, path: Path) -> None:
@@ -183,7 +174,7 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
         print(f"{solution.status}: {solution.reason}")
         return
     print(
-        f"optimal ({solution.solver}: {solution.solver_status}, "
+        f"optimal ({solution.solver}: {solution.solver_status}{_fallback(solution)}, "
         f"{solution.solve_time * 1e3:.3g} ms): friction margin {solution.margin_used:g} of mu "
         f"= {solution.problem.mu:g} kept (asked {solution.margin_target:g}), "
         f"equilibrium residual {solution.residual:.2g}"
@@ -209,11 +200,17 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
         print(f"plot: {plot}")
 
 
+def _fallback(solution) -> str:
+    """' after osqp: STATUS' when another solver tried first and gave no answer."""
+    others = [(name, status) for _, name, status in solution.attempts if name != solution.solver]
+    return f" after {others[-1][0]}: {others[-1][1]}" if others else ""
+
+
 def _clean(value):
     """Round solver dust (|x| < SOLVER_DUST, 1e-9 N) to zero for the text table."""
     import numpy as np
 
-    from executor.forces import SOLVER_DUST
+    from executor.force_solution import SOLVER_DUST
 
     cleaned = np.where(np.abs(value) < SOLVER_DUST, 0.0, value)
     return cleaned if cleaned.ndim else float(cleaned)

@@ -8,6 +8,11 @@ direction of the inscribed 8-sided pyramid in both fingers' frames, so the
 pyramid reaches the round cone there). Hence
 
     capacity(−z) = 2 μ f_max − m g,     capacity(+z) = 2 μ f_max + m g.
+
+With f_min > 0 the thumb pushes f_min along +y, which the fingers' friction
+balances (−f_min/2 each along y): at full friction along z that tangent lies
+on the pyramid face next to the z vertex, which gives up (f_min/2) tan(π/8)
+per finger, so both capacities drop by f_min tan(π/8).
 """
 
 from __future__ import annotations
@@ -17,8 +22,10 @@ import pytest
 
 from executor.capacity import fibonacci_sphere, grasp_capacity, limit_scale
 from executor.capacity_plot import plot_capacity
+from executor.disturbance_margin import disturbance_loads, squeeze_problem
 from executor.force_problem import ForceProblem
 from executor.forces import solve_forces
+from executor.sim_types import Disturbance
 from fcgrasp.errors import InputError
 
 A = 0.05
@@ -31,13 +38,17 @@ def cube_problem(**changes) -> ForceProblem:
     return ForceProblem(CUBE_POINTS, CUBE_NORMALS, center_of_mass=np.zeros(3), **options)
 
 
-def test_vertical_capacity_matches_the_closed_form():
-    problem = cube_problem()
+@pytest.mark.parametrize("f_min", [0.0, 0.5, 2.0])
+def test_vertical_capacity_matches_the_closed_form(f_min):
+    # With f_min > 0 the fingers' friction also balances the thumb's push f_min: along the
+    # face next to the z vertex that costs f_min tan(π/8) (docs/forces.md said "exactly
+    # 2 μ f_max ∓ m g" for any f_min).
+    problem = cube_problem(f_min=f_min)
     result = grasp_capacity(problem, np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]))
-    weight = 0.2 * 9.81
+    weight, thumb = 0.2 * 9.81, f_min * np.tan(np.pi / 8)
     # The LP's pyramid is shrunk by 1e-6 (MARGIN_FLOOR): hence the tolerance.
-    assert result.force[0] == pytest.approx(2 * 0.5 * 20.0 - weight, rel=1e-5)
-    assert result.force[1] == pytest.approx(2 * 0.5 * 20.0 + weight, rel=1e-5)
+    assert result.force[0] == pytest.approx(2 * 0.5 * 20.0 - thumb - weight, rel=1e-5)
+    assert result.force[1] == pytest.approx(2 * 0.5 * 20.0 - thumb + weight, rel=1e-5)
     assert result.holds_load
 
 
@@ -92,6 +103,31 @@ def test_fibonacci_directions_are_unit_deterministic_and_spread():
     assert np.abs(directions.mean(axis=0)).max() < 0.05  # balanced over the sphere
 
 
+@pytest.mark.parametrize(
+    ("directions", "message"),
+    [
+        # A count of 0 and zero or NaN vectors raised numpy's or linprog's ValueError.
+        (0, "at least 1 direction, got 0"),
+        (True, "a count or vectors"),
+        (np.zeros((2, 3)), "non-zero finite 3-vectors"),
+        ([[np.nan, 0, 1]], "non-zero finite 3-vectors"),
+        (np.zeros((0, 3)), "non-zero finite 3-vectors"),
+        ([[1, 0]], "3-vectors of numbers"),
+    ],
+)
+def test_bad_directions_are_input_errors(directions, message):
+    with pytest.raises(InputError, match=message):
+        grasp_capacity(cube_problem(), directions)
+
+
+def test_plot_of_coplanar_directions_is_an_input_error(tmp_path):
+    # Qhull's QhullError came out raw.
+    angles = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    ring = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(6)])
+    with pytest.raises(InputError, match="lie in one plane"):
+        plot_capacity(grasp_capacity(cube_problem(), ring), tmp_path / "ring.png")
+
+
 def test_plot_writes_a_png(tmp_path):
     path = plot_capacity(grasp_capacity(cube_problem(), 12), tmp_path / "capacity.png")
     data = path.read_bytes()
@@ -101,3 +137,19 @@ def test_plot_writes_a_png(tmp_path):
 def test_plot_refuses_a_grasp_that_drops_its_load(tmp_path):
     with pytest.raises(InputError):
         plot_capacity(grasp_capacity(cube_problem(f_max=1.0), 8), tmp_path / "x.png")
+
+
+def test_squeeze_load_leaves_out_a_finger_that_does_not_press():
+    # With f_min 0 the thumb's QP normal force was solver dust, -2e-17 N: the squeeze problem
+    # (f_min = f_max = f_n) was refused with "f_min must be >= 0 N" (fcgrasp run, exit 2).
+    problem = cube_problem(mass=0.1)
+    normal = np.array([1.07, 1.07, -2.1e-17])
+    push = Disturbance(force=(0.0, 0.0, -0.5))
+    (load,) = disturbance_loads(problem, normal, np.eye(3), [push])
+    held = squeeze_problem(problem, normal)
+    assert held.fingers == (1, 2) and held.f_min.tolist() == held.f_max.tolist() == [1.07, 1.07]
+    # The pressing pair carries s along -z up to 2 μ N - m g by friction (μ shrunk by 1e-6).
+    assert load["load_squeeze"] == pytest.approx(0.5 / (2 * 0.5 * 1.07 - 0.1 * 9.81), rel=1e-4)
+    assert squeeze_problem(problem, np.zeros(3)) is None
+    (idle,) = disturbance_loads(problem, np.zeros(3), np.eye(3), [push, Disturbance()])[:1]
+    assert idle["load_squeeze"] is None and idle["load_limit"] is not None

@@ -12,8 +12,8 @@ mirror-symmetric in x, so the (unique) least-norm forces are symmetric:
 x-torque forces the thumb's z-part to 0, y-torque makes the fingers' z-parts
 equal. N is the smallest normal force that keeps the tangential part
 t = (−f_min/2, m g/2) inside the pyramid of μ_s = (1 − ρ) μ. In finger 1's
-contact frame (t1 = −z, t2 = y) t lies just past the pyramid vertex at 180°
-(an even m puts a vertex there), on the face at φ = π + π/m:
+contact frame (t1 = z, t2 = −y) t lies just past the pyramid vertex at 0°
+(every m puts a vertex there), on the face at φ = π/m:
 
     (m g/2) cos(π/m) + (f_min/2) sin(π/m) = μ_s cos(π/m) N
     N = (m g/2 + (f_min/2) tan(π/m)) / μ_s        (finger 2 by the mirror)
@@ -24,8 +24,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from executor.force_problem import MARGIN_FLOOR, ForceProblem
+from executor.capacity import grasp_capacity
+from executor.force_problem import MARGIN_FLOOR, ForceProblem, check_settings
 from executor.forces import OsqpForceSolver, solve_forces
+from executor.grasp_map import contact_frames, pyramid_faces
+from fcgrasp.closure import contact_wrenches
 from fcgrasp.errors import InputError
 
 A = 0.05
@@ -88,6 +91,24 @@ def test_cube_forces_match_the_closed_form(mass, mu, margin, f_min, sides, solve
     assert solution.residual < 1e-6
 
 
+@pytest.mark.parametrize("sides", [3, 5, 8])
+def test_pyramid_edges_are_the_closure_tests_cone_edges(sides):
+    # grasp_map used t1 = e × n, fcgrasp.closure t1 = n × e: the same edges only for even m.
+    rng = np.random.default_rng(sides)
+    normals = np.vstack([np.eye(3), -np.eye(3), [[1, 1, 0], [1, 1, 1]], rng.normal(size=(6, 3))])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    mu = 0.4
+    closure = contact_wrenches(np.zeros_like(normals), normals, mu, np.zeros(3), 1.0, sides)
+    frames = contact_frames(normals)
+    angles = 2 * np.pi * np.arange(sides) / sides
+    local = np.column_stack([mu * np.cos(angles), mu * np.sin(angles), np.ones(sides)])
+    edges = np.einsum("kij,mj->kmi", frames, local).reshape(-1, 3)
+    np.testing.assert_allclose(edges, closure[:, :3], atol=1e-12)
+    # ... and they are the pyramid's: each edge lies on two of its faces, inside the rest.
+    faces = pyramid_faces(mu, sides) @ local.T
+    assert np.all(faces <= 1e-12) and np.all((np.abs(faces) < 1e-12).sum(axis=0) == 2)
+
+
 def test_solution_reports_the_contact_frame_parts_and_margins():
     problem = cube_problem()
     solution = solve_forces(problem)
@@ -132,6 +153,46 @@ def test_osqp_and_daqp_agree_to_1e4_newton():
             assert osqp.ok and daqp.ok and direct.ok
             assert np.abs(osqp.forces - daqp.forces).max() < 1e-4
             assert np.abs(direct.forces - daqp.forces).max() < 1e-4
+
+
+@pytest.mark.parametrize("mu", [0.001, 0.005])
+def test_daqp_answers_when_osqp_stalls_on_tiny_friction(mu):
+    # N ~ m g / (2 μ) ~ 100-500 N against eps 1e-9: OSQP stops at its iteration limit.
+    problem = cube_problem(mu=mu, mass=0.1, f_max=np.inf)
+    expected = closed_form(0.1, mu, 0.2, 0.5, 8)
+    for solution in (solve_forces(problem), OsqpForceSolver().solve(problem)):
+        assert solution.ok and solution.margin_used == 0.2, solution.reason
+        assert solution.solver == "daqp" and solution.attempts[0][:2] == (0.2, "osqp")
+        np.testing.assert_allclose(solution.forces, expected, rtol=1e-9, atol=1e-6)
+    alone = solve_forces(problem, fallback=None)
+    assert alone.attempts[0] == (0.2, "osqp", "not found")  # the failure the fallback covers
+
+
+TETRAHEDRON = {  # fcgrasp plan scenarios/objects/tetrahedron.stl --mu 0.5, grasp 0
+    "points": [[-0.015, 0.0086602538, 0.0163299310], [0.0, -0.0173205086, 0.0163299312],
+               [0.015, 0.0086602538, 0.0163299310]],
+    "normals": [[0.8164965896, -0.4714045009, -0.3333333401], [0.0, 0.9428090350, -0.3333333518],
+                [-0.8164965896, -0.4714045009, -0.3333333401]],
+    "mu": 0.5,
+    "center_of_mass": [0.0, 0.0, 0.016329931095],
+}  # fmt: skip
+
+
+def test_every_load_at_the_reported_capacity_is_solved():
+    # At the capacity the feasible set is a single point: OSQP called 16 of 32 directions
+    # "primal infeasible" (or gave up), daqp solves them.
+    problem = ForceProblem(**TETRAHEDRON, mass=0.1, f_max=10.0)
+    capacity = grasp_capacity(problem, 32)
+    for direction, force in zip(capacity.directions, capacity.force, strict=True):
+        solution = solve_forces(problem.replace(external_wrench=[*(force * direction), 0, 0, 0]))
+        assert solution.ok, solution.reason
+        assert equilibrium_error(solution.problem, solution.forces) < 1e-6
+
+
+def test_the_fallback_leaves_osqps_answers_alone():
+    solution = solve_forces(cube_problem())
+    assert solution.attempts == ((0.2, "osqp", "solved"),) and solution.solver == "osqp"
+    assert solution.as_dict()["attempts"] == [{"margin": 0.2, "solver": "osqp", "status": "solved"}]
 
 
 def test_f_max_too_low_is_infeasible_with_the_needed_force():
@@ -219,6 +280,31 @@ def test_bad_input_raises_input_error(changes):
     with pytest.raises(InputError):
         base = {"points": CUBE_POINTS, "normals": CUBE_NORMALS, "center_of_mass": np.zeros(3)}
         ForceProblem(**{**base, "mu": 0.5, "mass": 0.2, **changes})
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        # mass="0.1" and margin=None raised TypeError, mu="0.5" was taken, fingers ValueError.
+        ({"mass": "0.1"}, "the mass must be a number, got '0.1'"),
+        ({"margin": None}, "the friction margin must be a number, got None"),
+        ({"mu": "0.5"}, "mu must be a number, got '0.5'"),
+        ({"mass": True}, "the mass must be a number, got True"),
+        ({"fingers": ("a", "b", "c")}, "finger numbers must be integers, got ('a', 'b', 'c')"),
+        ({"fingers": (1, 2.5, 3)}, "finger numbers must be integers, got (1, 2.5, 3)"),
+    ],
+)
+def test_settings_of_the_wrong_type_are_input_errors(changes, message):
+    with pytest.raises(InputError) as raised:
+        cube_problem(**changes)
+    assert str(raised.value) == message
+
+
+def test_settings_are_checked_without_contacts():
+    check_settings(mu=0.5, center_of_mass=np.zeros(3), mass=0.2, f_max=np.inf)
+    for bad in ({"mass": -1.0}, {"f_min": 3.0, "f_max": 2.0}, {"cone_sides": 2}):
+        with pytest.raises(InputError):
+            check_settings(mu=0.5, center_of_mass=np.zeros(3), **{"mass": 0.2, **bad})
 
 
 @pytest.mark.parametrize(

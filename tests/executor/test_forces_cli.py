@@ -10,6 +10,10 @@ import numpy as np
 import pytest
 
 from executor.cli import main
+from executor.cli.output import to_jsonable
+from executor.forces import solve_forces
+from executor.plan_forces import force_problem
+from fcgrasp.errors import InputError
 
 A = 0.05
 CONTACTS = [
@@ -79,13 +83,78 @@ def strict_json(text: str):
     return json.loads(text, parse_constant=refuse)
 
 
+def test_json_keeps_twelve_significant_digits_not_twelve_decimals(tmp_path, capsys):
+    # round(value, 12) printed a residual of 3.9e-16 N and a mass of 1e-13 kg as 0.0.
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", "1e-13", "--f-min", "0")
+    assert code == 0 and document["mass"] == 1e-13
+    weight = document["fingers"][0]["force"][2] + document["fingers"][1]["force"][2]
+    assert weight == pytest.approx(1e-13 * 9.81, rel=1e-9)
+    assert to_jsonable([np.float64(1 / 3), -0.0, 3.9e-16, 123456789.123456789]) == [
+        0.333333333333, 0.0, 3.9e-16, 123456789.123,
+    ]  # fmt: skip
+
+
 def test_f_max_inf_is_no_limit_and_null_in_json(tmp_path, capsys):
     # docs/forces.md: f_max = inf is "no limit"; it was printed as Infinity, which is not JSON.
     argv = ["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "inf"]
     assert main([*argv, "--capacity", "--directions", "8", "--json"]) == 0
     document = strict_json(capsys.readouterr().out)
     assert document["f_max"] == [None, None, None] and document["f_min"] == [0.5, 0.5, 0.5]
-    assert document["capacity"]["min_force"] is None  # unbounded: no finite force breaks it
+    capacity = document["capacity"]
+    assert capacity["min_force"] is None  # unbounded: no finite force breaks it
+    # limit_scale was 0.0 and a "weakest" direction was named among unbounded ones.
+    assert capacity["limit_scale"] is None and capacity["min_force_direction"] is None
+    assert capacity["holds_load"] is True
+
+
+def test_plot_alone_draws_without_printing_the_capacity(tmp_path, capsys):
+    plot = tmp_path / "c.png"
+    argv = ["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--directions", "8"]
+    assert main([*argv, "--plot", str(plot)]) == 0
+    out = capsys.readouterr().out
+    assert plot.exists() and "direction" not in out and out.count("\n") == 7  # + "plot: ..."
+    code, document = run_json(capsys, *argv[1:], "--plot", plot)
+    assert code == 0 and document["capacity"] is None
+
+
+def test_osqps_native_prints_stay_out_of_the_json(tmp_path, capfd):
+    # All three fingers on the bottom face pushing up: OSQP's C code printed "Polishing not
+    # needed - no active set detected at optimal point" to fd 1, before the JSON document.
+    bottom = [[0.01, 0, -A], [-0.01, 0.01, -A], [-0.01, -0.01, -A]]
+    contacts = [{"finger": i + 1, "point": p, "normal": [0, 0, 1]} for i, p in enumerate(bottom)]
+    path = write_plan(tmp_path, grasp={"contacts": contacts})
+    argv = ["forces", str(path), "--mass", "0.1", "--f-min", "0", "--f-max", "inf", "--json"]
+    assert main(argv) == 0
+    captured = capfd.readouterr()
+    assert strict_json(captured.out)["status"] == "optimal" and captured.err == ""
+
+
+@pytest.mark.parametrize(
+    ("argv", "key", "value"),
+    [
+        (["--wrench", "0", "0", "-1e-1", "0", "0", "-2E-3"], "external_wrench",
+         [0, 0, -0.1, 0, 0, -0.002]),
+        (["--gravity", "0", "0", "-9.81e0"], "gravity", [0, 0, -9.81]),
+        (["--gravity", "-.5", "0", "-9.81"], "gravity", [-0.5, 0, -9.81]),
+    ],
+)  # fmt: skip
+def test_negative_numbers_in_any_notation_are_values(tmp_path, capsys, argv, key, value):
+    # argparse read -1e-1 and -9.81e0 as options: "expected 6 arguments".
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", 0.2, *argv)
+    assert code == 0 and document[key] == value
+
+
+def test_minus_inf_is_a_value_and_an_option_is_still_an_option(tmp_path, capsys):
+    from executor.cli import build_parser
+
+    # The widened pattern lives in argparse's private _negative_number_matcher: still read?
+    forces = build_parser()._subparsers._group_actions[0].choices["forces"]
+    assert forces._negative_number_matcher.match("-1e4")
+    assert main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--f-max", "-inf"]) == 2
+    assert "argument" not in capsys.readouterr().err  # refused by the QP's check, not argparse
+    with pytest.raises(SystemExit) as raised:
+        main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "-e4"])
+    assert raised.value.code == 2 and "unrecognized arguments: -e4" in capsys.readouterr().err
 
 
 def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
@@ -94,9 +163,87 @@ def test_f_max_too_low_exits_1_with_the_reason(tmp_path, capsys):
     assert code == 1 and out.startswith("infeasible: f_max = 1 N is too low")
 
 
+def test_solvers_that_give_up_exit_3_not_1(tmp_path, capsys, monkeypatch):
+    # "failed" (no solver answered a feasible problem) exited 1 like a valid "infeasible".
+    import executor.forces
+
+    monkeypatch.setattr(executor.forces, "_qpsolvers_solve", lambda *args: (None, "not found"))
+    code, document = run_json(capsys, write_plan(tmp_path), "--mass", 0.2)
+    assert code == 3 and document["status"] == "failed"
+    assert document["reason"].startswith("solvers osqp and daqp did not find the forces")
+    assert [a["solver"] for a in document["attempts"]] == ["osqp", "daqp", "osqp", "daqp"]
+
+
 def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
     code, document = run_json(capsys, write_plan(tmp_path, grasp=None), "--mass", 1)
     assert code == 1 and document["reason"] == "the plan has no grasp"
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--mass", "-5"], "the mass must be a non-negative number of kg, got -5.0"),
+        (["--f-min", "3", "--f-max", "2"], "f_min 3 N exceeds f_max 2 N"),
+        (["--grasp", "1"], "--grasp 1: the plan has 0 grasp(s)"),
+        (["--solver", "nope"], "QP solver 'nope' is not installed"),
+        (["--plot", "absent/c.png"], "absent is not an existing directory"),
+    ],
+)
+def test_plan_without_a_grasp_still_checks_the_input(tmp_path, capsys, argv, message):
+    # A plan without a grasp exited 1 "the plan has no grasp" whatever the rest said.
+    argv = [str(tmp_path / a) if a.startswith("absent") else a for a in argv]
+    code = main(["forces", str(write_plan(tmp_path, grasp=None)), "--mass", "0.1", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+def test_plot_path_that_cannot_be_created_is_exit_2_before_solving(tmp_path, capsys):
+    # Permission bits do not tell (root writes anywhere but in /proc): the path is tried.
+    for grasp in ("default", None):
+        argv = ["forces", str(write_plan(tmp_path, grasp=grasp)), "--mass", "0.1"]
+        assert main([*argv, "--plot", "/proc/fcgrasp-capacity.png"]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("fcgrasp: error: --plot /proc/fcgrasp-capacity.png: cannot write")
+    plot = tmp_path / "kept-out.png"
+    assert main([*argv, "--plot", str(plot)]) == 1 and not plot.exists()  # the probe cleans up
+
+
+@pytest.mark.parametrize("normal", [[0, 0, 2], [0, 0, 0.5]])
+def test_support_face_gravity_is_9_81_whatever_the_normals_length(tmp_path, capsys, normal):
+    # [0, 0, 2] doubled g and [0, 0, 0] made the object weightless, silently.
+    obj = {
+        "center_of_mass": [0, 0, 0],
+        "support_faces": [4],
+        "faces": [{"id": 4, "normal": normal}],
+    }
+    code, document = run_json(capsys, write_plan(tmp_path, object=obj), "--mass", 0.2)
+    assert code == 0 and document["gravity"] == [0.0, 0.0, -9.81]
+
+
+def test_support_face_without_a_direction_is_exit_2(tmp_path, capsys):
+    obj = {
+        "center_of_mass": [0, 0, 0],
+        "support_faces": [4],
+        "faces": [{"id": 4, "normal": [0, 0, 0]}],
+    }
+    code = main(["forces", str(write_plan(tmp_path, object=obj)), "--mass", "0.2"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert "object.faces[0].normal must be a non-zero finite normal, got [0.0, 0.0, 0.0]" in err
+
+
+def test_a_script_builds_the_clis_problem_from_the_plan(tmp_path, capsys):
+    # Scripts had to call executor.cli.forces.problem_from_plan (the CLI's private helper).
+    path = write_plan(tmp_path)
+    problem = force_problem(json.loads(path.read_text()), mass=0.2, f_max=15.0)
+    _, document = run_json(capsys, path, "--mass", 0.2, "--f-max", 15)
+    forces = [f["force"] for f in document["fingers"]]
+    np.testing.assert_allclose(solve_forces(problem).forces, forces, atol=1e-12)
+    assert problem.fingers == (1, 2, 3) and problem.f_max.tolist() == [15.0] * 3
+    assert force_problem(json.loads(write_plan(tmp_path, grasp=None).read_text()), mass=1) is None
+    with pytest.raises(InputError, match="plan: missing key 'mu'"):
+        force_problem({"object": {}}, mass=0.2)
 
 
 def test_text_table_lists_the_fingers(tmp_path, capsys):
@@ -127,6 +274,10 @@ def test_text_table_of_a_finger_that_does_not_press(tmp_path, capsys):
         # Against the default f_max: the message blamed f_max and gave only its values.
         ({}, ["--f-min", "30"], "fcgrasp: error: f_min 30 N exceeds f_max 20 N\n"),
         ({}, ["--f-max", "-1"], "f_max must be positive, got -1 N"),
+        # np.ptp of [-inf, -inf, -inf] is NaN: "got [-inf, -inf, -inf] N".
+        ({}, ["--f-max=-inf"], "fcgrasp: error: f_max must be positive, got -inf N\n"),
+        # "reaches 1e+06 N ... at most 1e+06" for a load just above the limit.
+        ({}, ["--wrench", "1000000.981", "0", "0", "0", "0", "0"], "reaches 1000000.981 N"),
         ({}, ["--solver", "nope"], "not installed"),
         ({}, ["--directions", "2", "--capacity"], "--directions"),
         # JSON numbers only: "0.5" and true were converted to 0.5 and 1.0.
