@@ -5,7 +5,8 @@ with inward normals, metres. Without ``torque_scale`` ρ is the largest distance
 from the centre of mass to a contact point. A plan (``fcgrasp plan --json``) is
 taken too: its grasp ``--grasp K`` (default 0) with the plan's μ, centre of mass
 and ρ, so the planner's verdict can be checked again from its file. Exit 0 when
-force-closure, 1 when not.
+force-closure, 1 when not, or when the plan has no grasp (``--grasp 0``, with
+the plan's reason), as ``fcgrasp reach`` and ``fcgrasp forces`` answer.
 """
 
 from __future__ import annotations
@@ -53,6 +54,12 @@ def run(args: argparse.Namespace) -> int:
     from fcgrasp.closure import check_force_closure
 
     grasp = read_grasp(args.grasp, args.index)
+    if isinstance(grasp, NoGrasp):
+        if args.json:
+            print_json({"force_closure": False, "reason": grasp.reason})
+        else:
+            print(f"no grasp: {grasp.reason}")
+        return 1
     result = check_force_closure(
         grasp.points, grasp.normals, grasp.mu, grasp.center_of_mass, grasp.torque_scale,
         args.cone_edges,
@@ -74,7 +81,14 @@ def run(args: argparse.Namespace) -> int:
     return 0 if result.force_closure else 1
 
 
-def read_grasp(path: Path, index: int = 0) -> GraspToCheck:
+@dataclass(frozen=True)
+class NoGrasp:
+    """A plan without grasps, asked for its best one: a valid negative answer (exit 1)."""
+
+    reason: str
+
+
+def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
     """The grasp of a grasp file or of a plan's grasp ``index`` (typed, or InputError)."""
     document = read_json(path)
     fields = JsonFields(path)
@@ -100,13 +114,19 @@ def read_grasp(path: Path, index: int = 0) -> GraspToCheck:
     return GraspToCheck(mu, com, points, normals, rho)
 
 
-def _from_plan(document: dict, fields: JsonFields, index: int) -> GraspToCheck:
+def _from_plan(document: dict, fields: JsonFields, index: int) -> GraspToCheck | NoGrasp:
     """A plan's grasp ``index`` with the plan's μ, centre of mass and recorded ρ and ε."""
     fields.schema(document)
     mu = fields.number(fields.field(document, "mu"), "'mu'")
     obj = fields.field(document, "object")
     com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
-    grasp = grasp_at(planned_grasps(document, fields), index, fields)
+    grasps = planned_grasps(document, fields)
+    if not grasps and index == 0:
+        reason = document.get("reason")
+        return NoGrasp(
+            "the plan has no grasp" + (f" ({reason})" if isinstance(reason, str) else "")
+        )
+    grasp = grasp_at(grasps, index, fields)
     key = f"grasps[{index}]"
     contacts = grasp_contacts(fields, grasp, key)
     closure = fields.field(grasp, "closure", key)

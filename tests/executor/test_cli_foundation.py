@@ -391,6 +391,22 @@ def test_check_reads_a_plan_and_finds_its_epsilon_again(tmp_path, capsys):
     assert code == 2 and "--grasp 2: the plan has 2 grasp(s), numbered 0..1" in err
 
 
+def test_check_of_a_plan_without_a_grasp_is_a_negative_answer(tmp_path, capsys):
+    # A regular tetrahedron at mu = 4 has no grasp (tests/fcgrasp/test_planner.py). check said
+    # "--grasp 0: the plan has 0 grasp(s)" with exit 2, where reach and forces exit 1.
+    tetrahedron = OBJECTS / "tetrahedron.stl"
+    assert main(["plan", str(tetrahedron), "--mu", "4", "--json"]) == 1
+    plan_path = tmp_path / "plan.json"
+    plan_path.write_text(capsys.readouterr().out)
+    reason = json.loads(plan_path.read_text())["reason"]
+    code, out, _ = run(["check", plan_path], capsys)
+    assert code == 1 and out == f"no grasp: the plan has no grasp ({reason})\n"
+    code, out, _ = run(["check", plan_path, "--json"], capsys)
+    assert code == 1 and json.loads(out)["force_closure"] is False
+    code, _, err = run(["check", plan_path, "--grasp", "1"], capsys)
+    assert code == 2 and "--grasp 1: the plan has 0 grasp(s)" in err
+
+
 def test_faces_json_gives_a_cap_with_a_hole_its_hole(tmp_path, capsys):
     # The square tube's caps came out as full squares: the JSON had no holes.
     from shapely.geometry import Polygon
