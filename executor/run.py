@@ -81,7 +81,8 @@ def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
     """T_WO: the resting pose ("auto") or the scenario's X Y Z ROLL PITCH YAW.
 
     R = Rz(yaw) Ry(pitch) Rx(roll) (Pinocchio's ``rpyToMatrix``). An explicit pose
-    must put the object on the table: :func:`check_on_table`.
+    must put the object on the table, statically stable: :func:`check_on_table`,
+    :func:`check_stable`.
     """
     from fcgrasp.support import resting_pose
 
@@ -91,6 +92,7 @@ def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
     pose[:3, :3] = pin.rpy.rpyToMatrix(*scenario.pose[3:])
     pose[:3, 3] = scenario.pose[:3]
     check_on_table(polyhedron, pose)
+    check_stable(polyhedron, pose)
     return pose
 
 
@@ -105,6 +107,29 @@ def check_on_table(polyhedron, pose: np.ndarray) -> None:
             f"{abs(lowest) * 1e3:.1f} mm {side} the table z = 0 (at most "
             f"{TABLE_TOLERANCE * 1e3:g} mm either way)"
         )
+
+
+def check_stable(polyhedron, pose: np.ndarray) -> None:
+    """:class:`InputError` unless the centre of mass at ``pose`` is strictly over the support
+    polygon: the convex hull (x, y) of the vertices within :data:`TABLE_TOLERANCE` of the
+    lowest one. On an edge or a vertex the object would topple in the settle, before the
+    fingers close, and the hand would grasp it elsewhere than planned."""
+    from shapely.geometry import MultiPoint, Point
+
+    world = polyhedron.mesh.vertices @ pose[:3, :3].T + pose[:3, 3]
+    support = MultiPoint(world[world[:, 2] <= world[:, 2].min() + TABLE_TOLERANCE, :2])
+    hull = support.convex_hull
+    centre = pose[:3, :3] @ np.asarray(polyhedron.center_of_mass) + pose[:3, 3]
+    if hull.geom_type == "Polygon" and hull.contains(Point(centre[:2])):
+        return
+    touches = {"Point": "at one vertex", "LineString": "along one edge"}.get(
+        hull.geom_type, "on a polygon"
+    )
+    raise InputError(
+        f"scenario key 'object.pose': not statically stable: the object touches the table "
+        f"{touches} and its centre of mass is {hull.distance(Point(centre[:2])) * 1e3:.1f} mm "
+        f"outside it (it would topple before the grasp)"
+    )
 
 
 def clear_run_files(out: Path) -> None:

@@ -83,6 +83,7 @@ class SimResult:
 
     held: bool
     reason: str | None
+    placement: dict = field(default_factory=dict)
     phases: dict[str, dict] = field(default_factory=dict)
     touched_links: list[str] = field(default_factory=list)
     touched: dict[str, dict] = field(default_factory=dict)
@@ -100,6 +101,7 @@ class SimResult:
         return {
             "held": self.held,
             "reason": self.reason,
+            "placement": self.placement,
             "phases": self.phases,
             "touched_links": self.touched_links,
             "touched": self.touched,

@@ -7,6 +7,12 @@ the palm frame stays within :data:`HELD_DISTANCE` (1 cm) and :data:`HELD_ANGLE`
 and last step of every disturbance and of its window (:class:`Peaks`, also per
 disturbance). :func:`verdict` turns those peaks, the fingertips' slip and the
 measured forces into the :class:`~executor.sim_types.SimResult` of a run.
+
+Before that, the grasp held must be the planned one (:func:`placement`): up to the
+end of the squeeze the object moved at most :data:`PLACED_DISTANCE` (2 mm) and
+:data:`PLACED_ANGLE` (2 deg) from its scenario pose in the world, and every
+fingertip centre is within :data:`CONTACT_TOLERANCE` (3 mm) of its planned place
+(contact − r n, object frame). Otherwise the verdict is "not the planned grasp".
 """
 
 from __future__ import annotations
@@ -27,6 +33,13 @@ HELD_DISTANCE = 0.01
 HELD_ANGLE = math.radians(10.0)
 PEAK_EVERY = 10
 """Steps between two samples of the object's pose in the hand during lift and hold (peaks)."""
+PLACED_DISTANCE = 0.002
+PLACED_ANGLE = math.radians(2.0)
+"""How far (m, rad) the object may move in the world before the lift (settle, close, squeeze)."""
+CONTACT_TOLERANCE = 0.003
+"""m: how far a fingertip centre may be from its planned place at the end of the squeeze."""
+ON_TABLE = 0.002
+"""m: an object whose lowest point ends within this of z = 0 ended on the table."""
 
 
 def relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -106,24 +119,69 @@ def tips_in_object(hand: Hand, q: np.ndarray, object_pose: np.ndarray) -> np.nda
     return centres @ inverse[:3, :3].T + inverse[:3, 3]
 
 
+def placement(grasp, squeeze_pose: np.ndarray, tips: np.ndarray, tip_radius: float) -> dict:
+    """How far the grasp at the end of the squeeze is from the planned one.
+
+    ``moved_before_lift`` (m, deg): the object's squeeze-end world pose against
+    the scenario's pose; ``tip_offsets`` (m): each fingertip centre (object frame)
+    from its planned place, contact − r n.
+    """
+    moved, turned = relative(grasp.pose, squeeze_pose)
+    planned = grasp.points - tip_radius * grasp.normals
+    return {
+        "moved_before_lift": moved,
+        "moved_before_lift_deg": math.degrees(turned),
+        "tip_offsets": np.linalg.norm(tips - planned, axis=1).tolist(),
+    }
+
+
+def placement_reason(placed: dict) -> str | None:
+    """None when the grasp at the end of the squeeze is the planned one, else why not."""
+    moved, turned = placed["moved_before_lift"], placed["moved_before_lift_deg"]
+    if moved > PLACED_DISTANCE or turned > math.degrees(PLACED_ANGLE):
+        return (
+            f"not the planned grasp: the object moved {moved * 1e3:.1f} mm and {turned:.1f} deg "
+            f"before the lift (settle, close, squeeze; limits {PLACED_DISTANCE * 1e3:g} mm, "
+            f"{math.degrees(PLACED_ANGLE):g} deg)"
+        )
+    offsets = placed["tip_offsets"]
+    far = [f"{i + 1} {d * 1e3:.1f} mm" for i, d in enumerate(offsets) if d > CONTACT_TOLERANCE]
+    if far:
+        return (
+            f"not the planned grasp: fingertip {', '.join(far)} from its planned contact at "
+            f"the end of the squeeze (limit {CONTACT_TOLERANCE * 1e3:g} mm)"
+        )
+    return None
+
+
+def where_it_ended(run: _Run, end_pose: np.ndarray, rest_pose: np.ndarray) -> str:
+    """On the table (its lowest point within :data:`ON_TABLE` of z = 0) and how far its
+    centre of mass is from where it rested, or still off the table, in the hand."""
+    lowest = float(np.min(run.grasp.mesh.vertices @ end_pose[2, :3] + end_pose[2, 3]))
+    centre = run.grasp.properties.center_of_mass
+    away = np.linalg.norm(end_pose[:3, :3] @ centre - rest_pose[:3, :3] @ centre
+                          + end_pose[:3, 3] - rest_pose[:3, 3])  # fmt: skip
+    if lowest < ON_TABLE:
+        return f"it fell: it ended on the table, {away * 1e3:.1f} mm from where it rested"
+    return f"it moved in the hand: it ended off the table, lowest point {lowest * 1e3:.1f} mm up"
+
+
 def verdict(run: _Run, samples: dict, phases: dict, peaks: Peaks) -> SimResult:
-    """Held: the object stayed within the limits of its squeeze-end pose in the hand all
+    """Held: the grasp at the end of the squeeze is the planned one (:func:`placement_reason`)
+    and the object stayed within the limits of its squeeze-end pose in the hand all
     through lift and hold (sampled as :meth:`Peaks.due` says and at each phase's end)."""
     distance, angle = peaks.largest
-    lifted = phases["hold"]["object_xyz_end"][2] - phases["settle"]["object_xyz_end"][2]
-    held = distance < HELD_DISTANCE and angle < HELD_ANGLE
-    reason = None
-    if not held:
-        height = (
-            f"it ended {lifted * 1e3:.1f} mm above where it rested"
-            if lifted > 1e-3
-            else "it ended on the table"
-        )
+    placed = placement(run.grasp, samples["squeeze_pose"], samples["squeeze_tips"],
+                       run.hand.tip_radius)  # fmt: skip
+    reason = placement_reason(placed)
+    if reason is None and not (distance < HELD_DISTANCE and angle < HELD_ANGLE):
+        ended = where_it_ended(run, samples["hold_pose"], samples["settle_pose"])
         reason = (
             f"dropped: the object moved up to {distance * 1e3:.1f} mm and "
             f"{math.degrees(angle):.1f} deg relative to the hand during lift and hold (limits "
-            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); {height}"
+            f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); {ended}"
         )
+    held = reason is None
     slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
     rotation = run.grasp.pose[:3, :3]
     fingers = [
@@ -140,6 +198,7 @@ def verdict(run: _Run, samples: dict, phases: dict, peaks: Peaks) -> SimResult:
     return SimResult(
         held=held,
         reason=reason,
+        placement=placed,
         touched_links=sorted(run.touched),
         touched=dict(sorted(run.touched.items())),
         fingers=fingers,

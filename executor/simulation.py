@@ -262,7 +262,7 @@ def simulate(
                 phases[phase].update(peaks.of(phase))
             if phase in ("squeeze", "hold"):
                 samples[phase] = forces_sum / max(1, force_samples)
-            samples[f"{phase}_in_hand"] = in_hand1
+            samples[f"{phase}_in_hand"], samples[f"{phase}_pose"] = in_hand1, world1
             samples[f"{phase}_tips"] = tips_in_object(hand, run.hand_body.pinocchio_q(), world1)
             walls[phase] = time.perf_counter() - wall
         if out_dir is not None:

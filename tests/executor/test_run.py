@@ -161,6 +161,7 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     assert code == 1
     assert "dropped" in capsys.readouterr().out
     result = json.loads((tmp_path / "result.json").read_text())
+    assert "it fell: it ended on the table" in result["reason"]
     assert result["stage"] == "simulate" and not result["held"]
     (push,) = result["disturbances"]
     assert push["load_squeeze"] > 5  # 5 times what the planned squeeze resists
@@ -211,6 +212,27 @@ def test_a_pose_off_the_table_exits_2_before_any_work(tmp_path, capsys, pose, me
     assert captured.out == "" and captured.err.count("\n") == 1
     assert f"scenario key 'object.pose': puts the object's {message}" in captured.err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("pose", "touches", "off"),
+    [
+        # tilted 0.2 rad onto an edge: it toppled in the settle and was reported held
+        ("[0, 0, 0.005960079923851837, 0.2, 0, 0]", "along one edge", 25.4),
+        # on a corner
+        ("[0, 0, 0.031, 0.6, 0.3, 0]", "at one vertex", 40.2),
+    ],
+)
+def test_a_pose_that_would_topple_exits_2_before_any_work(tmp_path, capsys, pose, touches, off):
+    path = _short(tmp_path, "box.obj", extra=f"pose = {pose}\n")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and not out.exists()
+    assert (
+        f"scenario key 'object.pose': not statically stable: the object touches the table "
+        f"{touches} and its centre of mass is {off:.1f} mm outside it"
+    ) in err
 
 
 def test_a_pose_within_a_millimetre_of_the_table_is_taken_with_its_support_face(tmp_path):

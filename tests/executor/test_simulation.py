@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +86,59 @@ def test_without_the_squeeze_the_box_stays_on_the_table(box_grasp):
     assert not result.held
     assert "dropped" in result.reason
     assert result.phases["hold"]["object_xyz_end"][2] < 0.03  # never left the table
+
+
+def test_fingertips_off_their_planned_contacts_are_not_the_planned_grasp(box_grasp):
+    # A box tilted onto an edge (0.2 rad) toppled in the settle and was reported held
+    # with fingertips 13.9, 5.6, 2.5 mm from their contacts: the verdict only looked at
+    # the motion from the end of the squeeze on. Here the plan's contacts are 5 mm off.
+    hand, grasp = box_grasp
+    shifted = GraspToExecute(
+        grasp.mesh, grasp.properties, grasp.mu, grasp.pose, grasp.q,
+        grasp.forces, grasp.points + np.array([0.0, 0.0, 0.005]), grasp.normals,
+    )  # fmt: skip
+    result = simulate(hand, shifted, SHORT)
+    assert not result.held
+    assert re.fullmatch(
+        r"not the planned grasp: fingertip 1 (4\.9|5\.0) mm, 2 (4\.9|5\.0) mm, 3 (4\.9|5\.0) mm "
+        r"from its planned contact at the end of the squeeze \(limit 3 mm\)",
+        result.reason,
+    ), result.reason
+    assert result.placement["moved_before_lift"] < 0.001
+
+
+def test_an_object_that_moved_before_the_lift_is_not_the_planned_grasp():
+    from executor.sim_verdict import placement_reason
+
+    placed = {"moved_before_lift": 0.0062, "moved_before_lift_deg": 11.5, "tip_offsets": [0] * 3}
+    assert placement_reason(placed) == (
+        "not the planned grasp: the object moved 6.2 mm and 11.5 deg before the lift "
+        "(settle, close, squeeze; limits 2 mm, 2 deg)"
+    )
+    placed.update(moved_before_lift=0.00015, moved_before_lift_deg=0.1)  # the shipped cube's
+    assert placement_reason(placed) is None
+
+
+def test_where_a_dropped_object_ended_is_told_by_its_lowest_point_and_centre_of_mass():
+    # A cube lying tipped on the table "ended 25.0 mm above where it rested" (its mesh
+    # origin's height), a tetrahedron 13.4 m away "21.7 mm above".
+    from types import SimpleNamespace
+
+    from executor.sim_verdict import where_it_ended
+
+    mesh = trimesh.creation.box((0.05, 0.05, 0.05))
+    mesh.apply_translation([0.025, 0.025, 0.025])  # origin at a corner, as the shipped cube
+    run = SimpleNamespace(grasp=SimpleNamespace(mesh=mesh, properties=mass_properties(mesh, 0.1)))
+    tipped = trimesh.transformations.rotation_matrix(np.pi / 2, [1, 0, 0])
+    tipped[:3, 3] = [0.3, 0.05, 0.0]  # on its side, 0.3 m along x
+    assert where_it_ended(run, tipped, np.eye(4)) == (
+        "it fell: it ended on the table, 300.0 mm from where it rested"
+    )
+    up = np.eye(4)
+    up[2, 3] = 0.04
+    assert where_it_ended(run, up, np.eye(4)) == (
+        "it moved in the hand: it ended off the table, lowest point 40.0 mm up"
+    )
 
 
 # -- disturbances: a force through the centre of mass and a torque, world frame --------------
