@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -21,7 +22,7 @@ import pinocchio as pin
 
 from executor.cli.output import SCHEMA, to_jsonable
 from executor.scenario import Scenario, check_mass
-from fcgrasp.errors import InputError
+from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.output_dir import make_output_dir
 
 EXIT_HELD, EXIT_NEGATIVE = 0, 1
@@ -64,6 +65,15 @@ class RunOutcome:
 
 def _write(path: Path, document: dict) -> None:
     path.write_text(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+
+
+@contextmanager
+def scenario_key(key: str):
+    """Name the scenario key in the one-line message of a file that does not load."""
+    try:
+        yield
+    except FcgraspError as error:
+        raise InputError(f"scenario key {key!r}: {error}") from None
 
 
 def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> tuple[int, ...]:
@@ -204,7 +214,10 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     angle = (
         DEFAULT_ANGLE_TOLERANCE if scenario.angle_tolerance is None else scenario.angle_tolerance
     )
-    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
+    with scenario_key("object.mesh"):
+        polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
+    with scenario_key("hand.urdf"):  # before the output directory, as every bad input
+        hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
     pose = object_pose(scenario, polyhedron)  # an explicit pose is checked against the table
     support = support_faces_at(polyhedron, pose, tolerance=TABLE_TOLERANCE)
     polyhedron = polyhedron.with_support_faces(support)
@@ -233,7 +246,6 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         return finish(f"no grasp: {planned.reason}", "plan")
 
     t = time.perf_counter()
-    hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
     chosen, tried, grasp, approach = reach_and_approach(
         hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
     )

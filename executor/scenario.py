@@ -177,8 +177,18 @@ def _mass(value: float) -> float:
     return check_mass(_positive("object.mass", value), "scenario key 'object.mass'")
 
 
+MIN_MASS = 1e-3
+"""kg: the least mass a run takes. A tiny one (1e-300 kg) became 0 in PyBullet, which makes
+a body of mass 0 static: the object stood fixed in the air whatever the hand did."""
+
+
 def check_mass(mass: float, what: str) -> float:
-    """A mass whose weight the force QP can take (MAX_LOAD newtons); ``what`` names it."""
+    """A mass of at least :data:`MIN_MASS` whose weight the force QP can take (MAX_LOAD
+    newtons); ``what`` names it."""
+    if mass < MIN_MASS:
+        raise InputError(
+            f"{what}: {mass:g} kg is less than the least mass a run takes, {MIN_MASS:g} kg (1 g)"
+        )
     weight = mass * abs(STANDARD_GRAVITY[2])
     if weight > MAX_LOAD:
         raise InputError(

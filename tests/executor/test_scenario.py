@@ -85,6 +85,9 @@ def test_pose_and_disturbances(tmp_path):
         (f"[object]\n{MESH}\n[execution]\ndisturbances = [{{force = [inf, 0, 0]}}]\n", "force"),
         (f"[object]\n{MESH}\nmu = 1e100\n", "object.mu"),
         (f"[object]\n{MESH}\nmass = 1e300\n", "object.mass"),
+        # 1e-300 kg became 0 in PyBullet: a static body, fixed in the air
+        (f"[object]\n{MESH}\nmass = 1e-300\n", "'object.mass': 1e-300 kg is less than"),
+        (f"[object]\n{MESH}\nmass = 0.0009\n", "'object.mass': 0.0009 kg is less than"),
         ('[object]\nmesh = "."\n', "object.mesh"),
         # Zero or negative counts ran (ignored by PyBullet, or logged every step).
         (f"[object]\n{MESH}\n[execution]\nsolver_iterations = 0\n", "execution.solver_iterations"),
@@ -170,6 +173,20 @@ def test_run_with_a_hand_urdf_that_is_not_one_exits_2(tmp_path, capsys):
     not_urdf.write_text("v 0 0 0\n")
     path = _write(tmp_path, f'[object]\n{MESH}\n[hand]\nurdf = "hand.urdf"\n')
     _one_line_error(capsys, ["run", path, "--out", tmp_path / "out"], "hand.urdf: not a URDF file")
+
+
+@pytest.mark.parametrize(
+    ("section", "fragment"),
+    [
+        # "…box.toml: unknown mesh format '.toml'" and "…box.obj: not a URDF file", no key
+        ('[object]\nmesh = "s.toml"\n', "scenario key 'object.mesh': "),
+        (f'[object]\n{MESH}\n[hand]\nurdf = "{MESH[8:-1]}"\n', "scenario key 'hand.urdf': "),
+    ],
+)
+def test_a_file_that_does_not_load_names_its_key(tmp_path, capsys, section, fragment):
+    path = _write(tmp_path, section)
+    _one_line_error(capsys, ["run", path, "--out", tmp_path / "out"], fragment)
+    assert not (tmp_path / "out").exists()
 
 
 def _disturbance(tmp_path: Path, disturbance: str, hold: str = "hold_time = 0.5\n") -> Path:
