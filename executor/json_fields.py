@@ -63,7 +63,7 @@ class JsonFields:
                 raise InputError(f"{self.source}: missing key 'schema' (expected 1)")
             return
         schema = document.get("schema")
-        if isinstance(schema, bool) or schema != 1:
+        if type(schema) is not int or schema != 1:  # not true, not 1.0
             raise InputError(f"{self.source}: unsupported schema {_shown(schema)}, expected 1")
 
 

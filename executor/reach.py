@@ -45,7 +45,6 @@ from fcgrasp.limits import normal_lengths
 
 if TYPE_CHECKING:
     from fcgrasp.planner import Plan as PlannerPlan
-    from fcgrasp.polyhedron import Polyhedron
 
 
 @dataclass(frozen=True)
@@ -56,12 +55,15 @@ class PlannedGrasp:
     points: np.ndarray
     normals: np.ndarray
     fingers_swapped: bool = False
+    faces: tuple[int | None, ...] | None = None
+    """The face id each contact names (plan files), None where it names none."""
 
     def with_fingers_swapped(self) -> PlannedGrasp:
         """The same contacts with fingers 1 and 2 exchanged: the palm on the other side."""
         order = [1, 0, 2]
+        faces = None if self.faces is None else tuple(self.faces[i] for i in order)
         return PlannedGrasp(
-            self.index, self.points[order], self.normals[order], not self.fingers_swapped
+            self.index, self.points[order], self.normals[order], not self.fingers_swapped, faces
         )
 
 
@@ -74,6 +76,8 @@ class Plan:
     grasps: tuple[PlannedGrasp, ...]
     support_faces: tuple[int, ...] = ()
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE
+    name: str = "plan"
+    """The plan file, for messages."""
 
 
 @dataclass(frozen=True)
@@ -112,11 +116,14 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
     if not isinstance(source, str) or not source:
         raise fields.error("object.source", "a mesh file name", source)
     scale = fields.number(obj.get("scale", 1.0), "object.scale")
-    if not scale > 0:
-        raise fields.error("object.scale", "a positive number", scale)
+    if not (math.isfinite(scale) and scale > 0):
+        raise fields.error("object.scale", "a positive finite number", scale)
     grasps = tuple(
-        _planned_grasp(grasp_contacts(fields, grasp, f"grasps[{k}]"), k, fields)
+        _planned_grasp(
+            grasp_contacts(fields, grasp, key), k, fields, _contact_faces(fields, grasp, key)
+        )
         for k, grasp in enumerate(planned_grasps(document, fields))
+        for key in [f"grasps[{k}]"]
     )
     support = obj.get("support_faces", [])
     if not isinstance(support, list):
@@ -128,7 +135,19 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
     angle = fields.number(angle, "object.angle_tolerance")
     if not 0 <= angle < math.pi / 2:
         raise fields.error("object.angle_tolerance", "an angle in [0, pi/2) radians", angle)
-    return Plan(_mesh_path(source, base, fields), scale, grasps, support_faces, angle)
+    mesh = _mesh_path(source, base, fields)
+    return Plan(mesh, scale, grasps, support_faces, angle, str(fields.source))
+
+
+def _contact_faces(fields: JsonFields, grasp: dict, key: str) -> tuple[int | None, ...]:
+    """The ``face`` each contact of a grasp names (an integer, or absent), fingers 1, 2, 3."""
+    faces = {}
+    for k, contact in enumerate(grasp["contacts"]):  # grasp_contacts checked their shape
+        face = contact.get("face")
+        faces[contact["finger"]] = (
+            None if face is None else fields.integer(face, f"{key}.contacts[{k}].face")
+        )
+    return tuple(faces[f] for f in (1, 2, 3))
 
 
 def _mesh_path(source: str, base: Path | None, fields: JsonFields) -> str:
@@ -158,8 +177,15 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
     )
 
 
-def _planned_grasp(contacts: PlannedContacts, index: int, fields: JsonFields) -> PlannedGrasp:
-    """A grasp's contacts as arrays, the normals made unit (finite, non-zero)."""
+UNIT_TOLERANCE = 1e-3
+"""How far from 1 the length of a plan's contact normal may be (it is then made unit)."""
+
+
+def _planned_grasp(
+    contacts: PlannedContacts, index: int, fields: JsonFields, faces: tuple | None = None
+) -> PlannedGrasp:
+    """A grasp's contacts as arrays; each normal of length 1 within :data:`UNIT_TOLERANCE`
+    (a JSON number has 17 digits; [0, -5, 0] was silently normalised), made unit."""
     points, normals = np.array(contacts.points), np.array(contacts.normals)
     where = f"{fields.source}: grasps[{index}]"
     if not (np.isfinite(points).all() and np.isfinite(normals).all()):
@@ -168,7 +194,13 @@ def _planned_grasp(contacts: PlannedContacts, index: int, fields: JsonFields) ->
         lengths = normal_lengths(normals)
     except InputError as error:
         raise InputError(f"{where}: {error}") from None
-    return PlannedGrasp(index, points, normals / lengths[:, None])
+    for i, length in enumerate(lengths):
+        if abs(length - 1.0) > UNIT_TOLERANCE:
+            raise InputError(
+                f"{where}: the normal of finger {i + 1} has length {length:.6g}; a unit vector "
+                f"(within {UNIT_TOLERANCE:g}) expected"
+            )
+    return PlannedGrasp(index, points, normals / lengths[:, None], faces=faces)
 
 
 def object_pose(values: list[float] | None, min_z: float) -> pin.SE3:
@@ -294,10 +326,14 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
     """The object's world pose and collision scene for a plan.
 
     Without ``pose_values`` the object rests on the plan's support faces
-    (:func:`resting_on_support`). Every support face id is checked against the
+    (:func:`executor.plan_mesh.resting_on_support`). Every support face id is checked against the
     mesh (:meth:`~fcgrasp.polyhedron.Polyhedron.with_support_faces`), whatever
-    the pose.
+    the pose, and so is every contact (:func:`executor.plan_mesh.check_contacts`).
+    An explicit pose must not put the object's lowest point more than
+    ``TABLE_TOLERANCE`` (1 mm) below the table z = 0 (above it is fine for reach).
     """
+    from executor.plan_mesh import check_contacts, resting_on_support
+    from executor.run import TABLE_TOLERANCE
     from fcgrasp.loading import load_polyhedron
 
     try:
@@ -306,44 +342,20 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
         ).with_support_faces(plan.support_faces)
     except InputError as error:  # a support face id the mesh does not have
         raise InputError(f"plan ({plan.source}): {error}") from None
+    check_contacts(polyhedron, plan.grasps, plan.name, plan.scale)
     vertices = np.asarray(polyhedron.vertices, dtype=float)
     if pose_values is None:
-        pose = resting_on_support(polyhedron)
+        pose = resting_on_support(polyhedron, plan.support_faces)
     else:
         pose = object_pose(pose_values, float(vertices[:, 2].min()))
     world = vertices @ pose.rotation.T + pose.translation
+    lowest = float(world[:, 2].min())
+    if lowest < -TABLE_TOLERANCE:
+        raise InputError(
+            f"object pose {list(pose_values)}: puts the object's lowest point "
+            f"{-lowest * 1e3:.1f} mm below the table z = 0 (at most {TABLE_TOLERANCE * 1e3:g} mm)"
+        )
     return pose, Scene.from_mesh(world, np.asarray(polyhedron.triangles))
-
-
-def resting_on_support(polyhedron: Polyhedron) -> pin.SE3:
-    """The pose a plan was made for: the object resting on its support faces at z = 0.
-
-    The planner kept the fingers off those faces because they lie on the
-    table. When there are none, or one of them is the mesh's own bottom, the
-    mesh stays as it stands; otherwise it is turned onto the first
-    (:func:`fcgrasp.support.pose_on_face`), which must bring every support face
-    down to z = 0. That is the pose of a run up to a turn about z and a shift
-    along the table, which leave reachability unchanged (the wrist is free).
-    """
-    from fcgrasp.support import pose_on_face, table_support_faces
-
-    support_faces = polyhedron.support_faces
-    vertices = np.asarray(polyhedron.vertices, dtype=float)
-    standing = table_support_faces(polyhedron.faces, vertices, polyhedron.angle_tolerance)
-    if not support_faces or set(support_faces) & set(standing):
-        return object_pose(None, float(vertices[:, 2].min()))
-    transform = pose_on_face(polyhedron, support_faces[0])
-    pose = pin.SE3(transform[:3, :3], transform[:3, 3])
-    tolerance = 1e-6 * float(np.ptp(vertices, axis=0).max())
-    for face in support_faces:
-        heights = (polyhedron.faces[face].vertices @ pose.rotation.T)[:, 2] + pose.translation[2]
-        if np.abs(heights).max() > tolerance:
-            raise InputError(
-                f"plan: the object cannot rest on its support faces {list(support_faces)}: "
-                f"face {face} stays {heights.max() * 1e3:.1f} mm above the table (not on the "
-                "convex hull, or not coplanar with the others); give --object-pose"
-            )
-    return pose
 
 
 def candidates(plan: Plan) -> list[PlannedGrasp]:
@@ -364,6 +376,13 @@ def reach_plan(
 ) -> tuple[Report | None, list[Report]]:
     """Try the :func:`candidates` in order; the first reachable one (or None) and every report."""
     pose, scene = scene_for(plan, pose_values)
+    return reach_at(hand, plan, pose, scene, options)
+
+
+def reach_at(
+    hand: Hand, plan: Plan, pose: pin.SE3, scene: Scene, options: IKOptions | None = None
+) -> tuple[Report | None, list[Report]]:
+    """:func:`reach_plan` with the object already placed (:func:`scene_for`)."""
     tried = []
     for grasp in candidates(plan):
         report = assess(hand, grasp, pose, scene, options)

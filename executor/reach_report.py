@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import pinocchio as pin
+
 
 def _summary(report) -> dict:
     if report.errors is None:
@@ -19,9 +21,14 @@ def _summary(report) -> dict:
     }
 
 
-def document(hand, chosen, tried) -> dict:
-    """The reach JSON document (schema 1, world frame, metres) of docs/hand.md."""
+def document(hand, chosen, tried, pose: pin.SE3) -> dict:
+    """The reach JSON document (schema 1, world frame, metres) of docs/hand.md; ``pose`` is
+    the object's (T_WO), given as ``object_pose``: xyz (m) and rpy (rad, Pinocchio's)."""
     out = {
+        "object_pose": {
+            "xyz": pose.translation.tolist(),
+            "rpy": pin.rpy.matrixToRpy(pose.rotation).tolist(),
+        },
         "reachable": chosen is not None,
         "grasp_index": None,
         "fingers_swapped": None,

@@ -249,7 +249,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     chosen, tried, grasp, approach = reach_and_approach(
         hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
     )
-    reach_doc = reach_document(hand, chosen, tried)
+    reach_doc = reach_document(hand, chosen, tried, pin.SE3(pose[:3, :3], pose[:3, 3]))
     reach_doc["tried_swapped"] = [r.fingers_swapped for r in tried]  # schema 1 readers
     reach_doc["approach"] = None if approach is None else approach.as_dict()
     _write(out / "reach.json", reach_doc)

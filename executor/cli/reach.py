@@ -40,16 +40,18 @@ def add_parser(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from executor.hand import default_hand
-    from executor.reach import parse_plan, reach_plan
+    from executor.reach import parse_plan, reach_at, scene_for
 
     pose = args.object_pose
     if pose is not None:
         pose = list(check_pose_values(pose, "--object-pose"))
     plan = parse_plan(read_json(args.plan), base=args.plan.parent, fields=JsonFields(args.plan))
     hand = default_hand()
-    chosen, tried = reach_plan(hand, plan, pose)
+    placed, scene = scene_for(plan, pose)
+    chosen, tried = reach_at(hand, plan, placed, scene)
+    doc = document(hand, chosen, tried, placed)
     if args.json:
-        print_json(document(hand, chosen, tried))
+        print_json(doc)
     else:
         rows = [
             [
@@ -64,7 +66,6 @@ def run(args: argparse.Namespace) -> int:
         ]
         print(format_table(["grasp", "swapped", "reachable", "iterations", "ms", "reason"], rows))
         if chosen is not None:
-            doc = document(hand, chosen, tried)
             print(
                 f"\ngrasp {chosen.grasp_index}: wrist xyz {doc['wrist_pose']['xyz']} "
                 f"quat_xyzw {doc['wrist_pose']['quat_xyzw']}"
@@ -82,5 +83,5 @@ def run(args: argparse.Namespace) -> int:
                 )
             )
         else:
-            print(f"\nunreachable: {document(hand, chosen, tried)['reason']}")
+            print(f"\nunreachable: {doc['reason']}")
     return 0 if chosen is not None else 1

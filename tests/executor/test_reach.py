@@ -48,6 +48,8 @@ def test_targets_are_sphere_centres_off_the_contacts_in_the_world(tmp_path, caps
     pose = [0.1, -0.05, 0.0, 0.0, 0.0, 0.6]
     code, doc = _reach(capsys, path, "--object-pose", *map(str, pose))
     assert code == 0
+    assert doc["object_pose"]["xyz"] == pytest.approx(pose[:3], abs=1e-15)
+    assert doc["object_pose"]["rpy"] == pytest.approx(pose[3:], abs=1e-15)
     c, s = np.cos(0.6), np.sin(0.6)
     rotation = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
     for finger, p, n in zip(doc["fingers"], points, normals, strict=True):
@@ -66,11 +68,11 @@ def test_grasp_wider_than_the_hand_is_unreachable_with_that_reason(tmp_path, cap
 
 
 def test_grasps_are_tried_in_rank_order_and_the_first_reachable_is_reported(tmp_path, capsys):
-    too_wide = (
-        [[0.3, -0.03, 0.02], [0.3, 0.03, 0.02], [-0.3, 0.0, 0.02]],
-        [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]],
-    )
-    document = plan_document(OBJECTS / "cube.stl", [too_wide, GRASPS["cube.stl"][0]])
+    # (a 60 cm wide grasp of the 5 cm cube was the first one: contacts off the mesh are
+    # bad input now, plan_mesh.check_contacts)
+    points, normals = GRASPS["cube.stl"][0]
+    mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
+    document = plan_document(OBJECTS / "cube.stl", [mirrored, GRASPS["cube.stl"][0]])
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
     assert code == 0 and doc["grasp_index"] == 1
     assert [t["reachable"] for t in doc["tried"]] == [False, True]
@@ -135,7 +137,42 @@ def test_fingers_too_close_together_collide_and_are_unreachable(tmp_path, capsys
             "grasps[0].contacts[0].point must be a number",
         ),
         (lambda d: d["object"].update(scale="2"), "object.scale must be a number"),
-        (lambda d: d["object"].update(scale=-1), "object.scale must be a positive number"),
+        (lambda d: d["object"].update(scale=-1), "object.scale must be a positive finite number"),
+        # Infinity and NaN were refused in two wordings, by two checks
+        (
+            lambda d: d["object"].update(scale=math.inf),
+            "object.scale must be a positive finite number, got Infinity",
+        ),
+        (
+            lambda d: d["object"].update(scale=math.nan),
+            "object.scale must be a positive finite number, got NaN",
+        ),
+        # 1.0 was taken for 1 while true was refused
+        (lambda d: d.update(schema=1.0), "unsupported schema 1.0, expected 1"),
+        # a face "x" was accepted; a face that is not the contact's was not looked at
+        (
+            lambda d: d["grasps"][0]["contacts"][0].update(face="x"),
+            'grasps[0].contacts[0].face must be an integer, got "x"',
+        ),
+        (
+            lambda d: d["grasps"][0]["contacts"][0].update(face=9),
+            "grasps[0] finger 1: face 9 does not exist (faces are 0..5)",
+        ),
+        (
+            lambda d: d["grasps"][0]["contacts"][0].update(face=0),
+            "grasps[0] finger 1: the contact [0.025, -0.012, 0.03] with normal [-1.0, 0.0, 0.0] "
+            "is not on its face of the mesh at scale 1 (face 0: 13.0 mm off it, normal 90.0 deg",
+        ),
+        # contacts planned at scale 1 read at scale 2: "unreachable" (exit 1) before
+        (
+            lambda d: d["object"].update(scale=2.0),
+            "is not on any face of the mesh at scale 2 (face 1: 25.0 mm off it, normal 0.0 deg",
+        ),
+        # [-5, 0, 0] was made unit silently
+        (
+            lambda d: d["grasps"][0]["contacts"][0].update(normal=[-5, 0, 0]),
+            "grasps[0]: the normal of finger 1 has length 5; a unit vector (within 0.001)",
+        ),
         # A null source was looked up as the file "None".
         (lambda d: d["object"].update(source=None), "object.source must be a mesh file name"),
         (lambda d: d.update(grasps={"a": 1}), "grasps must be a list of objects"),
@@ -230,14 +267,45 @@ def test_a_support_face_the_object_cannot_rest_on_is_refused(tmp_path, capsys):
 
 
 def test_support_faces_that_include_the_mesh_bottom_keep_the_mesh_as_it_stands():
-    # --support-face 4 0 on the box is recorded sorted, [0, 4]; 4 is the box's own bottom.
     from executor.reach import Plan, scene_for
 
-    for support in ((), (4,), (0, 4)):
+    for support in ((), (4,)):
         pose, _ = scene_for(Plan(str(OBJECTS / "box.obj"), 1.0, (), support), None)
         assert np.array_equal(pose.rotation, np.eye(3))
     turned, _ = scene_for(Plan(str(OBJECTS / "box.obj"), 1.0, (), (0,)), None)
     assert not np.allclose(turned.rotation, np.eye(3))
+
+
+@pytest.mark.parametrize(
+    ("support", "message"),
+    [
+        # side face 0 with the bottom 4 was accepted: with the bottom among them the mesh
+        # stood as it is and no face was checked
+        ([0, 4], "support faces [0, 4]: face 0 stays 40.0 mm above the table"),
+        # reported as [0, 5], sorted, though the first one (5, the top) decides the turn
+        ([5, 0], "support faces [5, 0]: face 0 stays 40.0 mm above the table"),
+    ],
+)
+def test_every_support_face_must_lie_on_the_table(tmp_path, capsys, support, message):
+    document = plan_document(OBJECTS / "box.obj", [])
+    document["object"]["support_faces"] = support
+    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and message in err
+
+
+@pytest.mark.parametrize(
+    ("pose", "below"),
+    [(["0", "0", "-0.01", "0", "0", "0"], 10.0), (["0", "0", "0.02", "0", "1.5707963", "0"], 5.0)],
+)
+def test_an_object_pose_into_the_table_exits_2(tmp_path, capsys, pose, below):
+    path = write_plan(
+        tmp_path, "plan.json", plan_document(OBJECTS / "cube.stl", GRASPS["cube.stl"])
+    )
+    code = main(["reach", str(path), "--object-pose", *pose])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert f"puts the object's lowest point {below:.1f} mm below the table z = 0" in err
 
 
 def _plan_file(capsys, tmp_path, mesh, *extra) -> Path:

@@ -70,7 +70,6 @@ def plan_document(mesh: str | Path, grasps: list[tuple[list, list]], scale: floa
         contacts = [
             {
                 "finger": f + 1,
-                "face": f,
                 "point": list(map(float, p)),
                 "normal": list(map(float, np.asarray(n) / np.linalg.norm(n))),
             }
