@@ -19,6 +19,18 @@ from fcgrasp.errors import InputError
 from fcgrasp.output_dir import make_output_dir
 
 COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
+REASON_WIDTH = 100
+"""Characters of a reason in the printed summary table; summary.csv keeps it whole."""
+
+
+def short_reason(reason: str, width: int = REASON_WIDTH) -> str:
+    """``reason`` cut to ``width`` characters for the table, saying that the CSV has the rest
+    (12 unreachable attempts made a 1,500-character row and separator)."""
+    if len(reason) <= width:
+        return reason
+    return reason[: width - 1].rstrip() + "… (whole reason in summary.csv)"
+
+
 EXIT_CRASHED = 3
 """A row's exit when its run crashed (neither an answer, 1, nor bad input, 2)."""
 

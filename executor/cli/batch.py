@@ -3,7 +3,8 @@
 Each scenario runs in its own process into DIR/<scenario name>/; a progress
 line per finished run, then a summary table (also DIR/summary.csv) whose
 `exit` column is each run's exit code: 0 held, 1 a negative answer, 2 bad
-input, 3 the run crashed (stage "error", the exception in `reason`). Exit 0
+input, 3 the run crashed (stage "error", the exception in `reason`). The
+table cuts a reason to 100 characters; summary.csv keeps it whole. Exit 0
 when every object was held, 1 otherwise (one failure doesn't stop the batch),
 2 with one line and nothing run when no scenario file loads.
 """
@@ -28,13 +29,14 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.batch import COLUMNS, run_batch
+    from executor.batch import COLUMNS, run_batch, short_reason
     from executor.cli.output import format_table
     from fcgrasp.errors import InputError
 
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     rows = run_batch([str(p) for p in args.scenarios], args.out, args.jobs)
-    print(format_table(COLUMNS, [[row[c] for c in COLUMNS] for row in rows]))
+    table = [{**row, "reason": short_reason(row["reason"])} for row in rows]
+    print(format_table(COLUMNS, [[row[c] for c in COLUMNS] for row in table]))
     print(f"summary: {args.out / 'summary.csv'}")
     return 0 if all(row["held"] for row in rows) else 1

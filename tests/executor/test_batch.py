@@ -98,3 +98,18 @@ def test_batch_whose_only_scenario_is_bad_exits_2_with_one_line(tmp_path, capsys
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.count("\n") == 1 and message in captured.err
     assert not (tmp_path / "out" / "summary.csv").exists()
+
+
+def test_the_summary_table_cuts_long_reasons_the_csv_keeps_them(tmp_path, capsys, monkeypatch):
+    # 12 unreachable attempts made a 1,500-character reason, and the table's dashed
+    # separator as wide.
+    reason = "unreachable: " + "; ".join(
+        f"grasp {k}: out of reach: " + "x" * 100 for k in range(12)
+    )
+    row = dict(scenario="s", exit=1, held=False, stage="reach", grasp="", seconds=1.0)
+    monkeypatch.setattr(batch, "run_batch", lambda *args: [{**row, "reason": reason}])
+    assert main(["batch", "s.toml", "--out", str(tmp_path)]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert max(len(line) for line in lines) < 200
+    assert lines[2].endswith(reason[:99] + "… (whole reason in summary.csv)")
+    assert batch.short_reason("dropped: short") == "dropped: short"
