@@ -19,7 +19,7 @@ from fcgrasp.errors import InputError
 from fcgrasp.output_dir import make_output_dir
 
 COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
-REASON_WIDTH = 100
+REASON_WIDTH = 200
 """Characters of a reason in the printed summary table; summary.csv keeps it whole."""
 
 

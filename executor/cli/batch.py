@@ -4,7 +4,7 @@ Each scenario runs in its own process into DIR/<scenario name>/; a progress
 line per finished run, then a summary table (also DIR/summary.csv) whose
 `exit` column is each run's exit code: 0 held, 1 a negative answer, 2 bad
 input, 3 the run crashed (stage "error", the exception in `reason`). The
-table cuts a reason to 100 characters; summary.csv keeps it whole. Exit 0
+table cuts a reason to 200 characters; summary.csv keeps it whole. Exit 0
 when every object was held, 1 otherwise (one failure doesn't stop the batch),
 2 with one line and nothing run when no scenario file loads.
 """

@@ -110,6 +110,6 @@ def test_the_summary_table_cuts_long_reasons_the_csv_keeps_them(tmp_path, capsys
     monkeypatch.setattr(batch, "run_batch", lambda *args: [{**row, "reason": reason}])
     assert main(["batch", "s.toml", "--out", str(tmp_path)]) == 1
     lines = capsys.readouterr().out.splitlines()
-    assert max(len(line) for line in lines) < 200
-    assert lines[2].endswith(reason[:99] + "… (whole reason in summary.csv)")
+    assert max(len(line) for line in lines) < 300
+    assert lines[2].endswith(reason[:199] + "… (whole reason in summary.csv)")
     assert batch.short_reason("dropped: short") == "dropped: short"
