@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -21,7 +22,7 @@ import pinocchio as pin
 
 from executor.cli.output import SCHEMA, to_jsonable
 from executor.scenario import Scenario, check_mass
-from fcgrasp.errors import InputError
+from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.output_dir import make_output_dir
 
 EXIT_HELD, EXIT_NEGATIVE = 0, 1
@@ -67,6 +68,15 @@ def _write(path: Path, document: dict) -> None:
     path.write_text(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
 
 
+@contextmanager
+def scenario_key(key: str):
+    """Name the scenario key in the one-line message of a file that does not load."""
+    try:
+        yield
+    except FcgraspError as error:
+        raise InputError(f"scenario key {key!r}: {error}") from None
+
+
 def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> tuple[int, ...]:
     """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z)."""
     ids = []
@@ -82,7 +92,8 @@ def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
     """T_WO: the resting pose ("auto") or the scenario's X Y Z ROLL PITCH YAW.
 
     R = Rz(yaw) Ry(pitch) Rx(roll) (Pinocchio's ``rpyToMatrix``). An explicit pose
-    must put the object on the table: :func:`check_on_table`.
+    must put the object on the table, statically stable: :func:`check_on_table`,
+    :func:`check_stable`.
     """
     from fcgrasp.support import resting_pose
 
@@ -92,6 +103,7 @@ def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
     pose[:3, :3] = pin.rpy.rpyToMatrix(*scenario.pose[3:])
     pose[:3, 3] = scenario.pose[:3]
     check_on_table(polyhedron, pose)
+    check_stable(polyhedron, pose)
     return pose
 
 
@@ -106,6 +118,29 @@ def check_on_table(polyhedron, pose: np.ndarray) -> None:
             f"{abs(lowest) * 1e3:.1f} mm {side} the table z = 0 (at most "
             f"{TABLE_TOLERANCE * 1e3:g} mm either way)"
         )
+
+
+def check_stable(polyhedron, pose: np.ndarray) -> None:
+    """:class:`InputError` unless the centre of mass at ``pose`` is strictly over the support
+    polygon: the convex hull (x, y) of the vertices within :data:`TABLE_TOLERANCE` of the
+    lowest one. On an edge or a vertex the object would topple in the settle, before the
+    fingers close, and the hand would grasp it elsewhere than planned."""
+    from shapely.geometry import MultiPoint, Point
+
+    world = polyhedron.mesh.vertices @ pose[:3, :3].T + pose[:3, 3]
+    support = MultiPoint(world[world[:, 2] <= world[:, 2].min() + TABLE_TOLERANCE, :2])
+    hull = support.convex_hull
+    centre = pose[:3, :3] @ np.asarray(polyhedron.center_of_mass) + pose[:3, 3]
+    if hull.geom_type == "Polygon" and hull.contains(Point(centre[:2])):
+        return
+    touches = {"Point": "at one vertex", "LineString": "along one edge"}.get(
+        hull.geom_type, "on a polygon"
+    )
+    raise InputError(
+        f"scenario key 'object.pose': not statically stable: the object touches the table "
+        f"{touches} and its centre of mass is {hull.distance(Point(centre[:2])) * 1e3:.1f} mm "
+        f"outside it (it would topple before the grasp)"
+    )
 
 
 def clear_run_files(out: Path) -> None:
@@ -181,7 +216,10 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     angle = (
         DEFAULT_ANGLE_TOLERANCE if scenario.angle_tolerance is None else scenario.angle_tolerance
     )
-    polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
+    with scenario_key("object.mesh"):
+        polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
+    with scenario_key("hand.urdf"):  # before the output directory, as every bad input
+        hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
     pose = object_pose(scenario, polyhedron)  # an explicit pose is checked against the table
     support = support_faces_at(polyhedron, pose, tolerance=TABLE_TOLERANCE)
     polyhedron = polyhedron.with_support_faces(support)
@@ -211,11 +249,10 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         return finish(f"no grasp: {planned.reason}", "plan")
 
     t = time.perf_counter()
-    hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
     chosen, tried, grasp, approach = reach_and_approach(
         hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
     )
-    reach_doc = reach_document(hand, chosen, tried)
+    reach_doc = reach_document(hand, chosen, tried, pin.SE3(pose[:3, :3], pose[:3, 3]))
     reach_doc["tried_swapped"] = [r.fingers_swapped for r in tried]  # schema 1 readers
     reach_doc["approach"] = None if approach is None else approach.as_dict()
     _write(out / "reach.json", reach_doc)
