@@ -14,6 +14,10 @@ Decisions (docs/planner.md):
   sought on a'_2 (the part of a_2 on its own side) rather than on all of a_2.
   "P_1 = the projection of c_a'1 on a_1" projects along n_1^p, the direction
   of the strip Ra'_1 that c_a'1 is the centroid of, so P_1 falls in a'_1.
+  The paper puts P1 and P2 on opposite sides of L_p3 but does not say what to
+  do when c_ua's foot on a_3 leaves no room for that: P3 then moves along a_3
+  to the nearest point the two pieces can straddle, and a set where none
+  exists, or whose P1 and P2 still fall on one side, fails §4 with that reason.
 """
 
 from __future__ import annotations
@@ -111,10 +115,8 @@ def _double(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict]:
         regions.append(region)
     centres = [np.array(convex.centroid(region)) for region in regions]
     a3 = segments[2]
-    x_lo, x_hi = sorted(a3[:, 0])
-    p3 = np.array(
-        [np.clip(plane.c_ua[0], x_lo, x_hi), _y_at(a3, np.clip(plane.c_ua[0], x_lo, x_hi))]
-    )
+    x3 = _thumb_abscissa(plane.c_ua[0], a3, trimmed, tol)
+    p3 = np.array([x3, _y_at(a3, x3)])
     far = int(np.argmax([abs(c[0] - p3[0]) for c in centres]))
     near = 1 - far
     d_m = abs(centres[far][0] - p3[0])
@@ -125,11 +127,29 @@ def _double(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict]:
     lo, hi = sorted(piece[:, 0])
     if lo - tol.length <= target_x <= hi + tol.length:
         p_near = np.array([target_x, _y_at(piece, target_x)])
-    else:
-        p_near = piece[int(np.argmax(np.abs(piece[:, 0] - p3[0])))]
+    else:  # the end of a'_near on the other side of L_p3, farthest from it
+        p_near = np.array([lo if side > 0 else hi, _y_at(piece, lo if side > 0 else hi)])
+    if (p_far[0] - p3[0]) * (p_near[0] - p3[0]) >= 0:
+        raise GraspPlaneError("4.2: P1 and P2 fall on the same side of L_p3")
     points = np.empty((3, 2))
     points[far], points[near], points[2] = p_far, p_near, p3
     return points, {"a'": trimmed, "c_a'": centres, "P_3": p3, "d_m": d_m}
+
+
+def _thumb_abscissa(c_ua_x: float, a3: np.ndarray, trimmed, tol: Tolerances) -> float:
+    """P3's x: below c_ua on a_3, moved (if need be) to where a'_1 and a'_2 can straddle it.
+
+    The fingers straddle L_p3 only if one of a'_1, a'_2 reaches left of P3 and the
+    other right of it: x3 in (l_left, r_right) (the shadows are separated, so one
+    piece is left of the other). c_ua's foot on a_3 is kept when it lies there;
+    otherwise the nearest abscissa of a_3 that does, ``tol.length`` inside.
+    """
+    x_lo, x_hi = sorted(a3[:, 0])
+    left, right = sorted((sorted(piece[:, 0]) for piece in trimmed), key=sum)
+    low, high = max(x_lo, left[0] + tol.length), min(x_hi, right[1] - tol.length)
+    if low > high:
+        raise GraspPlaneError("4.2: no point of a_3 lies between a'_1 and a'_2")
+    return float(np.clip(c_ua_x, low, high))
 
 
 def _y_at(segment: np.ndarray, x: float) -> float:

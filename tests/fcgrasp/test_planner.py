@@ -96,6 +96,25 @@ def test_double_set_fingers_straddle_the_thumb_line():
         assert (p1[0] - p3[0]) * (p2[0] - p3[0]) < 0
 
 
+def test_a_double_set_whose_fingers_cannot_straddle_the_thumb_fails_section_4():
+    # A convex heptagonal prism (found by a reviewer): in one double set both finger
+    # segments lie left of a_3 (x < -9.6 mm against a_3 = [-8.6, 5.5] mm in Π_p), so no P3 on
+    # a_3 has P1 and P2 on opposite sides; the contacts were built anyway and returned when
+    # friction alone closed. The set now fails §4 with that reason and the planner goes on.
+    outline = np.array([
+        [0.04781, -0.03603], [0.04401, 0.00146], [0.00606, 0.03862], [-0.01189, 0.03646],
+        [0.00605, -0.03716], [0.01264, -0.04147], [0.01953, -0.04069],
+    ])  # fmt: skip
+    polyhedron = polyhedron_from_arrays(*_arrays(shapes.prism(outline, 0.05171)))
+    result = plan(polyhedron, 0.5, top_k=20, security_distance=0.002)
+    (ids,) = [ids for ids, why in result.failures if why.startswith("4.2: no point of a_3")]
+    (ranked,) = [r for r in result.ranking if r.face_set.ids == ids]
+    assert ranked.face_set.kind == "double-opposite-parallel"
+    a1, a2, a3 = (segment[:, 0] for segment in ranked.plane.segments)
+    assert max(a1.max(), a2.max()) < a3.min()  # both finger segments left of a_3
+    assert ids not in [grasp.face_set.ids for grasp in result.grasps] and result.grasps
+
+
 def test_plan_is_deterministic():
     polyhedron = load_polyhedron(OBJECTS / "wedge.off")
     first, second = plan(polyhedron, 0.5, top_k=2), plan(polyhedron, 0.5, top_k=2)
@@ -189,5 +208,8 @@ def test_random_solids_get_a_verified_grasp_or_a_reason(seed, kind, mu):
                 grasp.points, grasp.normals, mu, polyhedron.center_of_mass, polyhedron.torque_scale
             )
             assert verdict.force_closure
+            if grasp.face_set.kind == "double-opposite-parallel":  # §4.2: straddling L_p3
+                p1, p2, p3 = grasp.construction.points_2d
+                assert (p1[0] - p3[0]) * (p2[0] - p3[0]) < 0
     else:
         assert result.reason and "mu" in result.reason
