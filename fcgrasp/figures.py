@@ -61,11 +61,14 @@ def write_figures(plan: Plan, directory: str | Path) -> list[Path]:
 
 
 def _title(plan: Plan, grasp: Grasp, plane: str) -> str:
-    """Object, set (face ids by role) and type, then the plane's name."""
+    """Object, set (face ids by role, numbered from 0 as in the JSON) and type, then the plane."""
     ids = grasp.face_set.ids
     stem = Path(plan.polyhedron.source).stem
     roles = ", ".join(f"{role} = face {i}" for role, i in zip(parts.ROLES, ids, strict=True))
-    return f"{stem}: set {{{ids[0]}, {ids[1]}, {ids[2]}}} ({roles})\n{grasp.face_set.kind}, {plane}"
+    return (
+        f"{stem}: set {{{ids[0]}, {ids[1]}, {ids[2]}}} ({roles}; ids from 0)\n"
+        f"{grasp.face_set.kind}, {plane}"
+    )
 
 
 def _object_outline(axes: Axes, plan: Plan, frame: PlaneFrame, label: str) -> BaseGeometry:
