@@ -30,8 +30,10 @@ DEFAULT_SECURITY_DISTANCE = 0.005
 DEFAULT_F_MIN = 0.5
 DEFAULT_F_MAX = 20.0
 
-MAX_TIME_STEP = 0.01
-"""s: PyBullet's contacts need steps of 10 ms or less (its default is 1/240 s)."""
+MAX_TIME_STEP = 1.0 / 2000.0
+"""s: the longest step at which the hand closes onto its planned contacts. At 0.75 ms to 5 ms
+the fingertips end millimetres off them (docs/execution.md, "Time step and solver
+iterations"), and every shipped scenario fails as "not the planned grasp"."""
 MAX_STEPS = 1_000_000
 """Simulation steps of one run (the default run takes 7,800, ~3 s)."""
 MAX_LIFT = 1.0
@@ -301,7 +303,7 @@ def load_scenario(path: str | Path) -> Scenario:
         _positive("execution.time_step", execution.get("time_step", defaults.time_step)),
         MAX_TIME_STEP,
         " s",
-        "PyBullet contacts need it",
+        "longer steps leave the fingertips off their contacts",
     )
     lift = _positive(
         "execution.lift_height", execution.get("lift_height", defaults.lift_height), True

@@ -94,6 +94,8 @@ def test_pose_and_disturbances(tmp_path):
         (f"[object]\n{MESH}\n[execution]\nlog_every = -1\n", "execution.log_every"),
         # Steps too long for contacts, a lift of 1000 km in 1 s, runs of 1e12 steps.
         (f"[object]\n{MESH}\n[execution]\ntime_step = 10.0\n", "execution.time_step"),
+        # At 1 ms every shipped scenario ended "not the planned grasp": refused up front.
+        (f"[object]\n{MESH}\n[execution]\ntime_step = 0.001\n", "execution.time_step"),
         (f"[object]\n{MESH}\n[execution]\nlift_height = 1e6\n", "execution.lift_height"),
         (f"[object]\n{MESH}\n[execution]\nhold_time = 1e9\n", "execution.hold_time"),
         (
