@@ -83,7 +83,8 @@ def _check_some_scenario_loads(paths: list[str]) -> None:
             load_scenario(path)
             return
         except FcgraspError as error:
-            errors.append(error)
+            message = str(error)  # most name their file; a mesh's or URDF's names the key
+            errors.append(message if message.startswith(str(path)) else f"{path}: {message}")
     more = f" (none of the {len(errors)} scenarios loads)" if len(errors) > 1 else ""
     raise InputError(f"{errors[0]}{more}")
 

@@ -65,7 +65,7 @@ def check_contacts(polyhedron, grasps, name: str, scale: float) -> None:
                 f"{where}: the contact {(np.round(point, 6) + 0.0).tolist()} with normal "
                 f"{(np.round(normal, 6) + 0.0).tolist()} is not on "
                 f"{'its' if named is not None else 'any'} face of the mesh at scale {scale:g} "
-                f"(face {face}: {distance * 1e3:.1f} mm off it, normal {math.degrees(angle):.1f} "
+                f"(face {face}: {distance * 1e3:.3g} mm off it, normal {math.degrees(angle):.3g} "
                 f"deg from its inward normal; at most {ON_FACE * 1e3:g} mm, "
                 f"{math.degrees(NORMAL_ANGLE):g} deg)"
             )

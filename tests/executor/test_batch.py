@@ -87,6 +87,8 @@ def test_a_run_that_crashes_is_a_row_with_exit_3_and_its_exception(tmp_path, mon
         (None, "bad.toml: no such scenario file"),
         ("garbage = [", "bad.toml: not valid TOML"),
         ("[object]\nmu = 0.5\n", "bad.toml: scenario key 'object.mesh' is missing"),
+        # A missing mesh's message names the key only: the scenario file is put before it.
+        ('[object]\nmesh = "gone.obj"\nmu = 0.5\n', "bad.toml: scenario key 'object.mesh'"),
     ],
 )
 def test_batch_whose_only_scenario_is_bad_exits_2_with_one_line(tmp_path, capsys, text, message):
