@@ -24,7 +24,7 @@ from executor.grasp_map import (
     pyramid_rows,
 )
 from fcgrasp.errors import InputError
-from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths
+from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths, real_number
 
 DEFAULT_CONE_SIDES = 8
 DEFAULT_MARGIN = 0.2
@@ -169,9 +169,9 @@ def _settings(source, k: int) -> dict:
         "center_of_mass": _array(source.center_of_mass, "the centre of mass"),
         "gravity": _array(source.gravity, "gravity"),
         "external_wrench": _array(source.external_wrench, "the external wrench"),
-        "mu": _number(source.mu, "mu"),
-        "mass": _number(source.mass, "the mass"),
-        "margin": _number(source.margin, "the friction margin"),
+        "mu": real_number(source.mu, "mu"),
+        "mass": real_number(source.mass, "the mass"),
+        "margin": real_number(source.margin, "the friction margin"),
     }
     for name, shape in (("center_of_mass", (3,)), ("gravity", (3,)), ("external_wrench", (6,))):
         if values[name].shape != shape:
@@ -221,13 +221,6 @@ def _limits(f_min, f_max, fingers: tuple[int, ...]) -> dict:
         )
         raise InputError(f"f_min exceeds f_max ({pairs})")
     return {"f_min": f_min, "f_max": f_max}
-
-
-def _number(value, what: str) -> float:
-    """A real number (not a string, not a boolean) as a float."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise InputError(f"{what} must be a number, got {value!r}")
-    return float(value)
 
 
 def _uniform(values: np.ndarray) -> bool:

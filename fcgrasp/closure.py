@@ -23,7 +23,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from fcgrasp.errors import InputError
-from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths
+from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths, real_number
 
 DEFAULT_CONE_EDGES = 8
 INTERIOR_TOLERANCE = 1e-9
@@ -91,10 +91,14 @@ def check_force_closure(
     cone_edges: int = DEFAULT_CONE_EDGES,
 ) -> ClosureResult:
     """Decide force closure of point contacts and compute ε (L1 grasp wrench space)."""
-    points = np.asarray(points, dtype=float)
-    normals = np.asarray(normals, dtype=float)
-    center_of_mass = np.asarray(center_of_mass, dtype=float)
-    _validate(points, normals, mu, center_of_mass, torque_scale, cone_edges)
+    points, normals, center_of_mass = (
+        _array(value, what)
+        for value, what in ((points, "contact points"), (normals, "contact normals"),
+                            (center_of_mass, "the centre of mass"))
+    )  # fmt: skip
+    mu = check_mu(mu, zero_ok=True)
+    torque_scale = real_number(torque_scale, "the torque scale")
+    _validate(points, normals, center_of_mass, torque_scale, cone_edges)
     wrenches = contact_wrenches(points, normals, mu, center_of_mass, torque_scale, cone_edges)
     verdict = {"cone_edges": cone_edges, "torque_scale": float(torque_scale)}
     if mu == 0 or np.linalg.matrix_rank(wrenches, tol=1e-10) < 6:
@@ -131,7 +135,15 @@ def hull_equations(points: np.ndarray) -> np.ndarray:
     return ConvexHull(points).equations
 
 
-def _validate(points, normals, mu, center_of_mass, torque_scale, cone_edges) -> None:
+def _array(value, what: str) -> np.ndarray:
+    """``value`` as a float array, or :class:`InputError` (strings, ragged lists, None)."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be numbers, got {value!r}") from None
+
+
+def _validate(points, normals, center_of_mass, torque_scale, cone_edges) -> None:
     """Raise :class:`InputError` for inputs the test cannot take."""
     if points.ndim != 2 or points.shape[1] != 3 or len(points) == 0:
         raise InputError("contact points must be a non-empty list of [x, y, z]")
@@ -143,7 +155,6 @@ def _validate(points, normals, mu, center_of_mass, torque_scale, cone_edges) -> 
     if not np.isfinite(values).all():
         raise InputError("contact points, normals and centre of mass must be finite")
     normal_lengths(normals)
-    check_mu(mu, zero_ok=True)
     if not (np.isfinite(torque_scale) and torque_scale > 0):
         raise InputError(f"the torque scale must be positive, got {torque_scale}")
     check_cone_edges(cone_edges)

@@ -25,12 +25,16 @@ MIN_NORMAL_LENGTH = 1e-12
 """A contact normal shorter than this has no direction."""
 
 
+def real_number(value, what: str) -> float:
+    """A real number (not a string, a boolean or an array) as a float, else :class:`InputError`."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{what} must be a number, got {value!r}")
+    return float(value)
+
+
 def check_mu(mu: float, zero_ok: bool = False) -> float:
     """μ as a float, or :class:`InputError` unless it lies in (0, MAX_MU] ([0, ...] if zero_ok)."""
-    try:
-        value = float(mu)
-    except (TypeError, ValueError):
-        raise InputError(f"mu must be a number, got {mu!r}") from None
+    value = real_number(mu, "mu")
     low_ok = value >= 0 if zero_ok else value > 0
     if not (math.isfinite(value) and low_ok and value <= MAX_MU):
         sign = "non-negative" if zero_ok else "positive"

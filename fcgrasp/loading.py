@@ -17,6 +17,7 @@ import trimesh
 
 from fcgrasp.errors import FcgraspWarning, InputError, MeshError
 from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_faces, group_faces
+from fcgrasp.limits import real_number
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.support import table_support_faces
 
@@ -43,6 +44,8 @@ def load_polyhedron(
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE,
 ) -> Polyhedron:
     """Read an STL, OBJ, PLY or OFF file; ``scale`` converts its units to metres."""
+    if not isinstance(path, (str, Path)):
+        raise InputError(f"the mesh path must be a string or a Path, got {path!r}")
     path = Path(path)
     file_type = path.suffix.lower().lstrip(".")
     if file_type not in FORMATS:
@@ -86,12 +89,14 @@ def polyhedron_from_arrays(
     report_duplicates: bool = True,
 ) -> Polyhedron:
     """Validate a triangle mesh and build its polyhedron model."""
+    scale = real_number(scale, "scale")
     if not (np.isfinite(scale) and scale > 0):
         raise InputError(f"scale must be a positive number, got {scale}")
+    angle_tolerance = real_number(angle_tolerance, "angle tolerance")
     if not (np.isfinite(angle_tolerance) and 0 <= angle_tolerance < np.pi / 2):
         raise InputError(f"angle tolerance must be in [0, pi/2) radians, got {angle_tolerance}")
-    vertices = np.asarray(vertices, dtype=float).reshape(-1, 3) * scale
-    triangles = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    vertices = _rows_of_three(vertices, source, "vertices") * scale
+    triangles = _rows_of_three(triangles, source, "triangles", integral=True)
     if len(triangles) == 0 or len(vertices) == 0:
         raise MeshError(f"{source}: the mesh has no triangles")
     if not np.isfinite(vertices).all():
@@ -135,6 +140,23 @@ def polyhedron_from_arrays(
         support_faces=table_support_faces(faces, vertices, angle_tolerance),
         angle_tolerance=float(angle_tolerance),
     )
+
+
+def _rows_of_three(values, source: str, what: str, integral: bool = False) -> np.ndarray:
+    """An (n, 3) array (a flat list of triples is taken too), else :class:`MeshError`.
+
+    ``integral``: triangle vertex indices, which must be whole numbers (1.5 would
+    silently become vertex 1).
+    """
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise MeshError(f"{source}: {what} must be numbers") from None
+    if array.size % 3 or (array.ndim > 1 and array.shape[-1] != 3):
+        raise MeshError(f"{source}: {what} must be rows of three numbers, got shape {array.shape}")
+    if integral and not np.array_equal(array, np.round(array)):
+        raise MeshError(f"{source}: triangle vertex indices must be whole numbers")
+    return (array.astype(np.int64) if integral else array).reshape(-1, 3)
 
 
 def _warn_bent_faces(faces, labels, mesh, source: str, size: float, angle_tolerance) -> None:

@@ -10,6 +10,7 @@ it is never returned: the plan records why and goes on to the next set, until
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -18,7 +19,7 @@ from fcgrasp.closure import DEFAULT_CONE_EDGES, ClosureResult, check_force_closu
 from fcgrasp.contacts import ContactConstruction, construct_contacts
 from fcgrasp.errors import InputError
 from fcgrasp.grasp_plane import FaceTooNarrow, GraspPlane, GraspPlaneError, build_grasp_plane
-from fcgrasp.limits import check_cone_edges
+from fcgrasp.limits import check_cone_edges, check_mu, real_number
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.quality import Quality, measure, quality_from_measures
 from fcgrasp.selection import FaceSet, object_size, select_face_sets
@@ -106,8 +107,17 @@ def plan(
     cone_edges: int = DEFAULT_CONE_EDGES,
 ) -> Plan:
     """Plan up to ``top_k`` verified grasps on different face sets, best Q first."""
-    if not (isinstance(top_k, int) and top_k >= 1):
-        raise InputError(f"top_k must be a positive integer, got {top_k}")
+    if not isinstance(polyhedron, Polyhedron):
+        raise InputError(
+            f"plan takes a Polyhedron (fcgrasp.loading.load_polyhedron or "
+            f"polyhedron_from_arrays), got {type(polyhedron).__name__}"
+        )
+    mu = check_mu(mu)
+    integral = isinstance(top_k, numbers.Integral) and not isinstance(top_k, bool)
+    if not (integral and top_k >= 1):
+        raise InputError(f"top_k must be a positive integer, got {top_k!r}")
+    top_k = int(top_k)
+    security_distance = real_number(security_distance, "security distance")
     if not (np.isfinite(security_distance) and security_distance >= 0):
         raise InputError(f"security distance must be >= 0 metres, got {security_distance}")
     check_cone_edges(cone_edges)  # checked up front: a plan may end before any closure test

@@ -171,6 +171,8 @@ class Polyhedron:
 
     def with_support_faces(self, face_ids: tuple[int, ...] | list[int]) -> Polyhedron:
         """A copy whose support faces are ``face_ids`` (validated)."""
+        if isinstance(face_ids, (str, bytes)) or not hasattr(face_ids, "__iter__"):
+            raise InputError(f"support face ids must be a sequence of integers, got {face_ids!r}")
         for value in face_ids:
             if isinstance(value, bool) or not isinstance(value, numbers.Integral):
                 raise InputError(f"support face ids must be integers, got {value!r}")

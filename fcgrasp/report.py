@@ -1,4 +1,8 @@
-"""The plan as a JSON-ready document (schema 1, docs/planner.md, "The plan document")."""
+"""The plan as a document of schema 1 (docs/planner.md, "The plan document").
+
+Its points and normals are NumPy arrays: ``fcgrasp plan --json`` writes it with
+``executor.cli.output.to_jsonable`` (arrays to lists, 12 significant digits).
+"""
 
 from __future__ import annotations
 
@@ -8,7 +12,12 @@ from fcgrasp.planner import Grasp, Plan
 
 
 def plan_document(result: Plan, scale: float = 1.0) -> dict:
-    """The ``fcgrasp plan --json`` document, without the schema field."""
+    """The ``fcgrasp plan --json`` document, without the schema field.
+
+    ``scale`` is recorded as ``object.scale``: give the one the mesh was loaded
+    with (the polyhedron does not keep it), so that ``fcgrasp reach`` and
+    ``fcgrasp forces`` reload the mesh at the size the contacts were planned at.
+    """
     polyhedron = result.polyhedron
     quality_of = {r.face_set.ids: r for r in result.ranking}
     face_sets = []

@@ -161,12 +161,12 @@ def test_fingers_too_close_together_collide_and_are_unreachable(tmp_path, capsys
         (
             lambda d: d["grasps"][0]["contacts"][0].update(face=0),
             "grasps[0] finger 1: the contact [0.025, -0.012, 0.03] with normal [-1.0, 0.0, 0.0] "
-            "is not on its face of the mesh at scale 1 (face 0: 13.0 mm off it, normal 90.0 deg",
+            "is not on its face of the mesh at scale 1 (face 0: 13 mm off it, normal 90 deg",
         ),
         # contacts planned at scale 1 read at scale 2: "unreachable" (exit 1) before
         (
             lambda d: d["object"].update(scale=2.0),
-            "is not on any face of the mesh at scale 2 (face 1: 25.0 mm off it, normal 0.0 deg",
+            "is not on any face of the mesh at scale 2 (face 1: 25 mm off it, normal 0 deg",
         ),
         # [-5, 0, 0] was made unit silently
         (

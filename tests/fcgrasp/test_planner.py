@@ -1,5 +1,6 @@
 """The whole planner: verified grasps on the shipped objects, §4 geometry, and random solids."""
 
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ from shapely.geometry import Point, Polygon
 
 from fcgrasp import shapes
 from fcgrasp.closure import check_force_closure
-from fcgrasp.errors import InputError
+from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.frames import face_polygon
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.planner import plan
@@ -82,6 +83,55 @@ def test_bad_parameters_raise_input_error(mu, cone_edges, message):
     polyhedron = load_polyhedron(OBJECTS / "tetrahedron.stl")
     with pytest.raises(InputError, match=message):
         plan(polyhedron, mu, cone_edges=cone_edges)
+
+
+BOX = shapes.box(0.1, 0.06, 0.04)
+CONTACTS = ([[0, 0, 0.02], [0.01, 0, 0.03], [0, 0.01, 0.01]], np.eye(3))
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        # A user's script found TypeError, ValueError and AttributeError escaping for these.
+        (lambda cube: plan(cube, "0.5"), "mu must be a number, got '0.5'"),
+        (lambda cube: plan(cube, True), "mu must be a number, got True"),
+        (lambda cube: plan(cube, 0.5, security_distance=None), "security distance must be a"),
+        (lambda cube: plan(cube, 0.5, security_distance=True), "security distance must be a"),
+        (lambda cube: plan(cube, 0.5, top_k=True), "top_k must be a positive integer"),
+        (lambda cube: plan(BOX, 0.5), "plan takes a Polyhedron"),
+        (lambda cube: check_force_closure(*CONTACTS, "0.5", [0, 0, 0], 0.1), "mu must be a"),
+        (lambda cube: check_force_closure(*CONTACTS, 0.5, [0, 0, 0], "0.1"), "torque scale"),
+        (
+            lambda cube: check_force_closure([[0, 0], [1, 2, 3]], np.eye(3), 0.5, [0, 0, 0], 0.1),
+            "contact points must be numbers",
+        ),
+        (lambda cube: polyhedron_from_arrays(BOX.vertices, BOX.faces, scale="2"), "scale must"),
+        (
+            lambda cube: polyhedron_from_arrays(BOX.vertices, BOX.faces, angle_tolerance=None),
+            "angle tolerance must be a number",
+        ),
+        (
+            lambda cube: polyhedron_from_arrays(BOX.vertices[:, :2], BOX.faces),
+            r"vertices must be rows of three numbers, got shape \(8, 2\)",
+        ),
+        (
+            lambda cube: polyhedron_from_arrays(BOX.vertices, BOX.faces + 0.5),
+            "triangle vertex indices must be whole numbers",
+        ),
+        (lambda cube: load_polyhedron(None), "the mesh path must be a string or a Path"),
+        (lambda cube: cube.with_support_faces(None), "support face ids must be a sequence"),
+    ],
+)
+def test_bad_argument_types_raise_the_projects_errors(call, message):
+    cube = load_polyhedron(OBJECTS / "cube.stl")
+    with pytest.raises(FcgraspError, match=message):
+        call(cube)
+
+
+def test_numpy_and_fraction_arguments_are_numbers():
+    cube = load_polyhedron(OBJECTS / "cube.stl")
+    result = plan(cube, Fraction(1, 2), top_k=np.int64(2))
+    assert result.mu == 0.5 and type(result.mu) is float and len(result.grasps) == 2
 
 
 def test_double_set_fingers_straddle_the_thumb_line():
