@@ -8,11 +8,11 @@ made one hull of them and the channel, the cup's inside, the tube's hole were so
 from __future__ import annotations
 
 import hashlib
-from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
+from pybullet_probe import PROBE_RADIUS, probed
 from trimesh.creation import box
 
 from executor import sim_object
@@ -21,9 +21,7 @@ from executor.sim_object import (
     _is_convex,
     _mesh_key,
     convex_pieces,
-    create_object_body,
     exact_parts,
-    mass_properties,
 )
 
 
@@ -125,23 +123,7 @@ def test_the_cache_key_has_the_algorithms_version(tmp_path, monkeypatch):
 
 def test_pybullet_sees_the_u_channel(tmp_path):
     """A probe in the channel is clear of the object in PyBullet (it was inside the hull)."""
-    from executor.native_output import redirected_output
-
-    with redirected_output(Path("/dev/null")):
-        import pybullet as p
-    mesh = u_extrusion()
-    client = p.connect(p.DIRECT)
-    try:
-        body, shape = create_object_body(
-            client, mesh, mass_properties(mesh, 0.1), 0.5, np.eye(4), tmp_path
-        )
+    with probed(u_extrusion(), tmp_path) as (distance, shape):
         assert shape == "exact convex pieces"
-        probe = p.createMultiBody(
-            0, p.createCollisionShape(p.GEOM_SPHERE, radius=1e-4, physicsClientId=client),
-            basePosition=[0.0, 0.01, 0.02], physicsClientId=client,
-        )  # fmt: skip
-        closest = p.getClosestPoints(body, probe, 0.1, physicsClientId=client)
         # 20 mm to the arms and to the base, less the probe's radius
-        assert min(c[8] for c in closest) == pytest.approx(0.02 - 1e-4, abs=1e-5)
-    finally:
-        p.disconnect(client)
+        assert distance([0.0, 0.01, 0.02]) == pytest.approx(0.02 - PROBE_RADIUS, abs=1e-5)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+from pybullet_probe import PROBE_RADIUS, probed
 
 from executor.sim_object import mass_properties
 from executor.sim_types import GraspToExecute, SimSettings
@@ -230,36 +231,17 @@ def test_concave_objects_are_cut_into_exact_convex_pieces(mesh, pieces):
 
 def test_pybullet_sees_the_l_extrusions_notch(tmp_path):
     """Distances from PyBullet equal the true ones: exact pieces (V-HACD: not), margin 0."""
-    from executor.native_output import redirected_output
-    from executor.sim_object import create_object_body
-
-    with redirected_output(Path("/dev/null")):
-        import pybullet as p
     mesh = trimesh.load(ROOT / "scenarios" / "objects" / "l_extrusion.obj")
-    client = p.connect(p.DIRECT)
-    try:
-        body, shape = create_object_body(
-            client, mesh, mass_properties(mesh, 0.1), 0.5, np.eye(4), tmp_path
-        )
+    with probed(mesh, tmp_path) as (distance, shape):
         assert shape == "exact convex pieces"
-        probe = p.createMultiBody(
-            0, p.createCollisionShape(p.GEOM_SPHERE, radius=1e-4, physicsClientId=client),
-            physicsClientId=client,
-        )  # fmt: skip
         points = np.random.default_rng(1).uniform(mesh.bounds[0] - 0.01, mesh.bounds[1] + 0.01,
                                                   size=(300, 3))  # fmt: skip
         true = -trimesh.proximity.signed_distance(mesh, points)
-        errors = []
-        for point, distance in zip(points, true, strict=True):
-            if 0 < distance < 0.02:
-                p.resetBasePositionAndOrientation(probe, point.tolist(), [0, 0, 0, 1],
-                                                  physicsClientId=client)  # fmt: skip
-                closest = p.getClosestPoints(body, probe, 0.1, physicsClientId=client)
-                errors.append(min(c[8] for c in closest) - distance)
+        near = [(point, d) for point, d in zip(points, true, strict=True) if 0 < d < 0.02]
+        errors = [distance(point) - d for point, d in near]
         assert len(errors) > 20
-        assert np.allclose(errors, -1e-4, atol=1e-5)  # the probe's radius (was 1.1 mm: margin)
-    finally:
-        p.disconnect(client)
+        # the probe's radius (was 1.1 mm: the collision margin)
+        assert np.allclose(errors, -PROBE_RADIUS, atol=1e-5)
 
 
 def test_pybullet_sees_the_hand_as_the_reach_stage_does(tmp_path):
