@@ -39,6 +39,7 @@ def group_faces(mesh: trimesh.Trimesh, angle_tolerance: float) -> np.ndarray:
     first = np.full(labels.max() + 1, n)
     np.minimum.at(first, labels, np.arange(n))
     bent = np.einsum("ij,ij->i", normals, normals[first[labels]]) <= np.cos(angle_tolerance)
+    bent &= np.bincount(labels)[labels] > 1  # a lone triangle is flat (its dot may round to 1)
     if bent.any():
         labels = _regrow(labels, np.isin(labels, labels[bent]), joined, normals, angle_tolerance)
     _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)

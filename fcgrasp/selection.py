@@ -99,8 +99,8 @@ def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
 
 def _long_plan_message(sets: int, faces: int) -> str:
     """The warning before a plan whose §3.2-§3.3 work grows as the cube of the faces."""
-    minutes = sets * SECONDS_PER_SET / 60
-    duration = f"about {minutes:.0f} minutes" if minutes >= 2 else "a minute or more"
+    seconds = sets * SECONDS_PER_SET
+    duration = f"about {seconds / 60:.0f} minutes" if seconds >= 120 else f"about {seconds:.0f} s"
     return (
         f"{sets:,} face sets of {faces} contactable faces pass the orientation test (§3.1); "
         f"at about a millisecond each for their position test and quality, this plan may "
