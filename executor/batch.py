@@ -24,8 +24,8 @@ REASON_WIDTH = 200
 
 
 def short_reason(reason: str, width: int = REASON_WIDTH) -> str:
-    """``reason`` cut to ``width`` characters for the table, saying that the CSV has the rest
-    (12 unreachable attempts made a 1,500-character row and separator)."""
+    """``reason`` cut after ``width - 1`` characters for the table, then a note that the CSV
+    has the rest (12 unreachable attempts made a 1,500-character row and separator)."""
     if len(reason) <= width:
         return reason
     return reason[: width - 1].rstrip() + "… (whole reason in summary.csv)"

@@ -22,9 +22,6 @@ from executor.plan_file import FINGERS, grasp_at, grasp_contacts, planned_grasps
 if TYPE_CHECKING:  # the CLI imports this module to build its parser: numpy stays out
     from executor.force_problem import ForceProblem
 
-GRAVITY = 9.81
-"""m/s²: the magnitude of the default gravity."""
-
 
 def force_problem(
     document: dict, index: int = 0, fields: JsonFields | None = None, **settings
@@ -74,5 +71,8 @@ def support_gravity(obj: dict, fields: JsonFields) -> list[float] | None:
             length = math.hypot(*normal)
             if not (math.isfinite(length) and length > 0):
                 raise fields.error(key, "a non-zero finite normal", normal)
-            return [-GRAVITY * value / length for value in normal]
+            from executor.grasp_map import STANDARD_GRAVITY  # numpy: imported when used
+
+            g = -STANDARD_GRAVITY[2]
+            return [-g * value / length for value in normal]
     raise fields.error("object.support_faces[0]", "the id of one of object.faces", face_id)

@@ -168,7 +168,9 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
     ``scale`` is the one the polyhedron was loaded with: reach reloads the mesh.
     """
     grasps = tuple(
-        PlannedGrasp(k, np.array(grasp.points, dtype=float), grasp.normals)
+        PlannedGrasp(
+            k, np.array(grasp.points, dtype=float), grasp.normals, faces=grasp.face_set.ids
+        )
         for k, grasp in enumerate(planned.grasps)
     )
     polyhedron = planned.polyhedron

@@ -138,8 +138,9 @@ def check_stable(polyhedron, pose: np.ndarray) -> None:
     )
     raise InputError(
         f"scenario key 'object.pose': not statically stable: the object touches the table "
-        f"{touches} and its centre of mass is {hull.distance(Point(centre[:2])) * 1e3:.1f} mm "
-        f"outside it (it would topple before the grasp)"
+        f"{touches} and its centre of mass is not strictly over it "
+        f"({hull.distance(Point(centre[:2])) * 1e3:.1f} mm outside; it would topple before the "
+        "grasp)"
     )
 
 

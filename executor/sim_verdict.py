@@ -166,7 +166,7 @@ def where_it_ended(run: _Run, end_pose: np.ndarray, rest_pose: np.ndarray) -> st
     return f"it moved in the hand: it ended off the table, lowest point {lowest * 1e3:.1f} mm up"
 
 
-def verdict(run: _Run, samples: dict, phases: dict, peaks: Peaks) -> SimResult:
+def verdict(run: _Run, samples: dict, peaks: Peaks) -> SimResult:
     """Held: the grasp at the end of the squeeze is the planned one (:func:`placement_reason`)
     and the object stayed within the limits of its squeeze-end pose in the hand all
     through lift and hold (sampled as :meth:`Peaks.due` says and at each phase's end)."""

@@ -267,7 +267,7 @@ def simulate(
             walls[phase] = time.perf_counter() - wall
         if out_dir is not None:
             render_picture(run.client, Path(out_dir) / "grasp.png", run.object_pose()[:3, 3])
-        result = verdict(run, samples, phases, peaks)
+        result = verdict(run, samples, peaks)
     finally:
         run.close()
     result.phases, result.phase_wall_times = phases, walls

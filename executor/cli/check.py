@@ -89,7 +89,8 @@ class NoGrasp:
 
 
 def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
-    """The grasp of a grasp file or of a plan's grasp ``index`` (typed, or InputError)."""
+    """The grasp of a grasp file or of a plan's grasp ``index`` (typed), :class:`NoGrasp` for
+    a plan without grasps, or InputError."""
     document = read_json(path)
     fields = JsonFields(path)
     if isinstance(document, dict) and "object" in document and "contacts" not in document:

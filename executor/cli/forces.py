@@ -201,8 +201,12 @@ def _print_text(solution, capacity, plot: Path | None) -> None:
 
 
 def _fallback(solution) -> str:
-    """' after osqp: STATUS' when another solver tried first and gave no answer."""
-    others = [(name, status) for _, name, status in solution.attempts if name != solution.solver]
+    """' after osqp: STATUS' when another solver tried first, at the margin that answered."""
+    others = [
+        (name, status)
+        for margin, name, status in solution.attempts
+        if name != solution.solver and margin == solution.margin_used
+    ]
     return f" after {others[-1][0]}: {others[-1][1]}" if others else ""
 
 

@@ -3,7 +3,8 @@
 Writes DIR/plan.json, reach.json, forces.json, result.json, log.jsonl,
 PyBullet's state logs and grasp.png. Exit 0 when the object is held, 1 when it
 is dropped or a stage answers no (no grasp, unreachable, no forces), with the
-reason; 2 on a bad scenario (one line naming the key).
+reason; 2 on a bad scenario (one line naming the key); 3 when the force QP's
+solvers fail on a problem that has forces (an internal failure).
 """
 
 from __future__ import annotations

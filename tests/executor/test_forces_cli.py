@@ -404,3 +404,21 @@ def test_gravity_follows_the_plans_support_face(tmp_path, capsys):
     assert document["gravity"] == pytest.approx([-9.81 * n for n in slope["normal"]])
     code, given = run_json(capsys, path, "--mass", 0.0672, "--gravity", 0, 0, -9.81)
     assert given["gravity"] == [0.0, 0.0, -9.81]
+
+
+def test_the_fallback_named_is_the_one_at_the_margin_that_answered():
+    # osqp and daqp both failed at margin 0.2, then osqp solved at margin 0: the text said
+    # "osqp: solved after daqp: not found", of a daqp that never ran at that margin.
+    from types import SimpleNamespace
+
+    from executor.cli.forces import _fallback
+
+    attempts = ((0.2, "osqp", "not found"), (0.2, "daqp", "not found"), (0.0, "osqp", "solved"))
+    relaxed = SimpleNamespace(attempts=attempts, solver="osqp", margin_used=0.0)
+    assert _fallback(relaxed) == ""
+    rescued = SimpleNamespace(
+        attempts=((0.2, "osqp", "maximum iterations reached"), (0.2, "daqp", "solved")),
+        solver="daqp",
+        margin_used=0.2,
+    )
+    assert _fallback(rescued) == " after osqp: maximum iterations reached"

@@ -231,7 +231,7 @@ def test_a_pose_that_would_topple_exits_2_before_any_work(tmp_path, capsys, pose
     assert err.count("\n") == 1 and not out.exists()
     assert (
         f"scenario key 'object.pose': not statically stable: the object touches the table "
-        f"{touches} and its centre of mass is {off:.1f} mm outside it"
+        f"{touches} and its centre of mass is not strictly over it ({off:.1f} mm outside;"
     ) in err
 
 
