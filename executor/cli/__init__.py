@@ -6,9 +6,11 @@ module level, so ``fcgrasp plan`` never loads PyBullet or Pinocchio) and
 ``run(args) -> int`` does the work and returns the exit code.
 
 Exit codes (DESIGN.md): 0 success, 1 a valid negative answer with its reason,
-2 bad input or usage with a one-line message and no traceback. When the reader
-of the output goes away (``fcgrasp plan ... | head -1``) the command stops
-quietly with 141, the status of a Unix tool that SIGPIPE ends.
+2 bad input or usage with a one-line message and no traceback, 3 an internal
+failure (an unexpected exception, with its traceback; or a command's own, such
+as the force solvers failing). When the reader of the output goes away
+(``fcgrasp plan ... | head -1``) the command stops quietly with 141, the
+status of a Unix tool that SIGPIPE ends.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import importlib
 import os
 import re
 import sys
+import traceback
 import warnings
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning
@@ -25,6 +28,8 @@ from fcgrasp.errors import FcgraspError, FcgraspWarning
 COMMANDS = ("faces", "check", "plan", "forces", "reach", "run", "batch")
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_INTERNAL = 3
+"""A bug or a failure that is no answer about the grasp (traceback printed), never 1."""
 EXIT_CLOSED_PIPE = 141
 EXIT_INTERRUPTED = 130
 """128 + SIGINT, as a shell reports a command stopped by Ctrl-C."""
@@ -94,6 +99,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:  # Ctrl-C: the shell's convention, 128 + SIGINT, and no traceback
         sys.stderr.write("fcgrasp: interrupted\n")
         return EXIT_INTERRUPTED
+    except Exception:  # a bug: Python's own exit status 1 would read as a negative answer
+        traceback.print_exc()
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -428,3 +428,15 @@ def test_faces_json_gives_a_cap_with_a_hole_its_hole(tmp_path, capsys):
         assert {tuple(np.round(point[:2], 6)) for point in hole} == {
             (-0.01, -0.01), (0.01, -0.01), (0.01, 0.01), (-0.01, 0.01)
         }  # fmt: skip
+
+
+def test_an_unexpected_exception_exits_3_with_its_traceback(monkeypatch, capsys):
+    # Python's own status for an uncaught exception is 1, the code of a valid negative answer.
+    import executor.cli.faces
+
+    def broken(args):
+        raise ValueError("a bug")
+
+    monkeypatch.setattr(executor.cli.faces, "run", broken)
+    code, _, err = run(["faces", CUBE], capsys)
+    assert code == 3 and "Traceback" in err and err.endswith("ValueError: a bug\n")
