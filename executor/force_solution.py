@@ -80,6 +80,11 @@ class ForceSolution:
         return self.status == "optimal"
 
     @property
+    def exit_code(self) -> int:
+        """0 forces found, 1 none exist (infeasible), 3 the solvers failed (an internal failure)."""
+        return {"optimal": 0, "infeasible": 1}.get(self.status, 3)
+
+    @property
     def forces(self) -> np.ndarray:
         """The (k, 3) forces in the object frame (empty when there are none)."""
         return np.array([finger.force for finger in self.fingers]).reshape(-1, 3)

@@ -8,6 +8,19 @@ from collections.abc import Sequence
 
 from fcgrasp.errors import InputError
 
+TABLE_TOLERANCE = 1e-3
+"""m: how far an explicit ``object.pose`` may put the object's lowest point off the table z = 0.
+
+A pose typed by hand is rounded (to the millimetre, or a rotation's cosines to a
+few digits), which puts a resting object a fraction of a millimetre into the
+table or above it. PyBullet takes that out in the settle (0.2 s): it pushes the
+object out of the plane, or the object drops, by at most this much, and the
+faces within it of z = 0 are the support faces. Further below, the object starts
+inside the table (the reach stage then fails every grasp at length: 10 s of IK
+for a box 10 cm deep); further above, it falls during the settle and is knocked
+over or lands elsewhere than the plan assumed.
+"""
+
 MAX_DISTANCE = 1000.0
 """Metres: the farthest the object may be placed from the world origin.
 

@@ -37,7 +37,7 @@ from executor.hand_collision import Scene, highest_point, palm_object
 from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
 from executor.json_fields import JsonFields
 from executor.kinematics import fingertips
-from executor.object_pose import check_pose_values
+from executor.object_pose import TABLE_TOLERANCE, check_pose_values
 from executor.plan_file import PlannedContacts, grasp_contacts, planned_grasps
 from fcgrasp.errors import InputError
 from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
@@ -335,7 +335,6 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
     ``TABLE_TOLERANCE`` (1 mm) below the table z = 0 (above it is fine for reach).
     """
     from executor.plan_mesh import check_contacts, resting_on_support
-    from executor.run import TABLE_TOLERANCE
     from fcgrasp.loading import load_polyhedron
 
     try:

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from executor.cli.output import SCHEMA, to_jsonable
+from executor.object_pose import TABLE_TOLERANCE
 from executor.scenario import Scenario, check_mass
 from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.output_dir import make_output_dir
@@ -38,19 +39,6 @@ RUN_FILES = (
     "pybullet_contacts.bin",
 )
 """Every file a run writes into its output directory (executor/sim_log.py names the last four)."""
-
-TABLE_TOLERANCE = 1e-3
-"""m: how far an explicit ``object.pose`` may put the object's lowest point off the table z = 0.
-
-A pose typed by hand is rounded (to the millimetre, or a rotation's cosines to a
-few digits), which puts a resting object a fraction of a millimetre into the
-table or above it. PyBullet takes that out in the settle (0.2 s): it pushes the
-object out of the plane, or the object drops, by at most this much, and the
-faces within it of z = 0 are the support faces. Further below, the object starts
-inside the table (the reach stage then fails every grasp at length: 10 s of IK
-for a box 10 cm deep); further above, it falls during the settle and is knocked
-over or lands elsewhere than the plan assumed.
-"""
 
 
 @dataclass
@@ -197,7 +185,6 @@ def reach_and_approach(hand, plan, pose_values, settings=None):
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
-    from executor.cli.forces import exit_code
     from executor.disturbance_margin import disturbance_loads
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
@@ -290,7 +277,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     timing["forces"] = time.perf_counter() - t
     if not solution.ok:
         return finish(
-            f"forces {solution.status}: {solution.reason}", "forces", code=exit_code(solution)
+            f"forces {solution.status}: {solution.reason}", "forces", code=solution.exit_code
         )
     torques = grasp_torques(hand, chosen.q, solution, pin.SE3(pose[:3, :3], pose[:3, 3]))
     result["torques"] = torques.as_dict()

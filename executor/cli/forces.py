@@ -97,14 +97,7 @@ def run(args: argparse.Namespace) -> int:
         print_json({**solution.as_dict(), "capacity": capacity and capacity.as_dict()})
     else:
         _print_text(solution, capacity, args.plot)
-    return exit_code(solution)
-
-
-def exit_code(solution) -> int:
-    """0 forces found, 1 none exist (infeasible), 3 the solvers failed (batch's EXIT_CRASHED)."""
-    from executor.batch import EXIT_CRASHED
-
-    return {"optimal": 0, "infeasible": 1}.get(solution.status, EXIT_CRASHED)
+    return solution.exit_code
 
 
 def _check_options(args: argparse.Namespace) -> None:
