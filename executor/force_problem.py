@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import numbers
 from dataclasses import dataclass, field
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -150,17 +149,11 @@ def check_settings(count: int = 3, **settings) -> None:
     """Raise :class:`InputError` for settings a problem of ``count`` contacts would refuse.
 
     ``settings`` are :class:`ForceProblem` fields other than the contacts (mu, mass,
-    center_of_mass, gravity, f_min, ...; the defaults for those left out, mu and
-    center_of_mass required): bad input is told even when there are no contacts to solve
-    for, as for a plan without a grasp.
+    center_of_mass, ...): bad input is told even when there are no contacts to solve for,
+    as for a plan without a grasp. No check of a setting looks at the contacts, so the
+    problem is built with placeholder ones.
     """
-    defaults = {
-        f.name: f.default_factory() if f.default_factory is not dataclasses.MISSING else f.default
-        for f in dataclasses.fields(ForceProblem)
-        if f.name not in ("points", "normals")
-    }
-    defaults["fingers"] = tuple(range(1, count + 1))
-    _settings(SimpleNamespace(**{**defaults, **settings}), count)
+    ForceProblem(np.zeros((count, 3)), np.tile([0.0, 0.0, 1.0], (count, 1)), **settings)
 
 
 def _settings(source, k: int) -> dict:

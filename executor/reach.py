@@ -345,13 +345,13 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
         raise InputError(f"plan ({plan.source}): {error}") from None
     check_contacts(polyhedron, plan.grasps, plan.name, plan.scale)
     vertices = np.asarray(polyhedron.vertices, dtype=float)
-    if pose_values is None:
+    if pose_values is None:  # resting: its lowest point is on z = 0
         pose = resting_on_support(polyhedron, plan.support_faces)
     else:
         pose = object_pose(pose_values, float(vertices[:, 2].min()))
     world = vertices @ pose.rotation.T + pose.translation
     lowest = float(world[:, 2].min())
-    if lowest < -TABLE_TOLERANCE:
+    if pose_values is not None and lowest < -TABLE_TOLERANCE:
         raise InputError(
             f"object pose {list(pose_values)}: puts the object's lowest point "
             f"{-lowest * 1e3:.1f} mm below the table z = 0 (at most {TABLE_TOLERANCE * 1e3:g} mm)"
