@@ -1,0 +1,5 @@
+"""``python -m executor.cli``: the ``fcgrasp`` command without the console script."""
+
+from executor.cli import main
+
+raise SystemExit(main())
