@@ -62,6 +62,55 @@ def finish(axes: Axes, view: BaseGeometry, title: str) -> None:
     )
 
 
+def finish_zoom(axes: Axes, inset: Axes, view: BaseGeometry) -> None:
+    """The inset's limits on ``view``, equal scales, no labels; its frame drawn on ``axes``."""
+    x0, y0, x1, y1 = view.bounds
+    inset.set_xlim(x0 * CM, x1 * CM)
+    inset.set_ylim(y0 * CM, y1 * CM)
+    inset.set_aspect("equal", adjustable="box")
+    inset.tick_params(labelsize=7)
+    inset.set_title("zoom (cm)", fontsize=8)
+    axes.indicate_inset_zoom(inset, edgecolor="0.3")
+
+
+def zoom_box(points_2d: list, view: BaseGeometry, share: float = 0.12) -> BaseGeometry | None:
+    """A box around clustered points when they span under ``share`` of the view, else None.
+
+    The constructions of §3.3 and §4 (c_ua, c_I^p, c_m^p, P_m, P_I) often sit
+    within a millimetre of each other on a face several centimetres wide, where
+    their labels overlap: an inset shows them apart.
+    """
+    points = np.array([p for p in points_2d if p is not None], dtype=float).reshape(-1, 2)
+    size = float(np.ptp(np.asarray(view.exterior.coords), axis=0).max())
+    if len(points) < 2 or float(np.ptp(points, axis=0).max()) >= share * size:
+        return None
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    half = max(0.75 * float((hi - lo).max()), 0.02 * size)
+    centre = 0.5 * (lo + hi)
+    return shapely_box(*(centre - half), *(centre + half))
+
+
+def distance(
+    axes: Axes, start, end, text: str, colour: str = "0.25", named_from: float = 0.0
+) -> None:
+    """A measured distance (d_1..d_4 of §3.3): a double arrow from ``start`` to ``end``,
+    named when it is at least ``named_from`` long (m; shorter ones are named in the inset)."""
+    if start is None or end is None:
+        return
+    length = float(np.linalg.norm(np.asarray(end) - np.asarray(start)))
+    if length == 0:
+        return
+    (x0, y0), (x1, y1) = np.asarray(start) * CM, np.asarray(end) * CM
+    style = {"arrowstyle": "<->", "color": colour, "lw": 1.0, "shrinkA": 0, "shrinkB": 0}
+    axes.annotate("", xy=(x1, y1), xytext=(x0, y0), arrowprops=style, zorder=6)
+    if length < named_from:
+        return
+    axes.annotate(
+        text, ((x0 + x1) / 2, (y0 + y1) / 2), textcoords="offset points", xytext=(3, 3),
+        color=colour, fontsize=8, zorder=6,
+    )  # fmt: skip
+
+
 def view_box(points_2d: np.ndarray, margin: float = 0.25) -> BaseGeometry:
     """A box around 2-D points, enlarged by ``margin`` of its largest side."""
     lo, hi = points_2d.min(axis=0), points_2d.max(axis=0)

@@ -7,13 +7,16 @@
   the projected faces A_i^s, the two lines bounding each face's strip along the
   x axis of Π_s (n_b^s, e or L_c, or n_2^s by type, the direction of e_A1A2),
   the common band (T^s_123 for non-parallel sets, F^s_ig for double sets,
-  F^s_123 of A^s_13 and A^s_2 for simple sets), the region F^s, c_m^s and e_A1A2;
+  F^s_123 of A^s_13 and A^s_2 for simple sets), the region F^s, c_m^s, c_I^s,
+  the distances d_1^s and d_2^s (eq. 2) and e_A1A2;
 * ``<stem>_grasp0_pi_l.png``, for non-parallel sets only (Fig. 3c): Π_l with
   A_i^l, the strips along n_i^l and T^l_123;
 * ``<stem>_grasp<k>_pi_p.png`` for each grasp k (Figs. 5 right, 6, 9): Π_p with
   the object's section, the segments a_i, U_a, P^p, c_ua, c_I^p, and for
   §4.1 sets P_m, the line Lc^p_1, P_I and the three force lines from the
-  contacts meeting at P_I; for §4.2 sets a'_1, a'_2, c_a'i, L_p3 and P_1..P_3.
+  contacts meeting at P_I; for §4.2 sets a'_1, a'_2, c_a'i, L_p3 and P_1..P_3;
+  the distances d_1^p..d_4^p (eqs. 2, 4); and an inset enlarging the
+  construction's points when they crowd each other.
 
 A plan without a grasp gives no figure. Axes are in centimetres with equal
 scales. Matplotlib is imported lazily, inside the drawing functions of
@@ -133,7 +136,11 @@ def _draw_pi_s(plan: Plan, grasp: Grasp):
     )
     com = frame.project(plan.polyhedron.center_of_mass)
     parts.draw_point(axes, com, "$c_m^s$ (centre of mass)", "P", "black")
-    anchor = com if grasp.plane.through_com else np.array(convex.centroid(position.f_region))
+    c_i_s = np.array(convex.centroid(position.f_region))
+    parts.draw_point(axes, c_i_s, "$c_I^s$ (centroid of $F^s$)", "D", "darkorange")
+    measures = grasp.quality.measures
+    _draw_distances(axes, c_i_s, com, measures.d1_s, measures.d2_s, "s")
+    anchor = com if grasp.plane.through_com else c_i_s
     parts.draw_line(
         axes,
         anchor,
@@ -198,21 +205,50 @@ def _section(plan: Plan, frame: PlaneFrame, height: float) -> np.ndarray:
 
 
 def _draw_pi_p(plan: Plan, grasp: Grasp):
-    """Π_p (Figs. 5 right, 6, 9, 7): a_i, U_a, P^p, c_ua, c_I^p, the construction, P_i."""
+    """Π_p (Figs. 5 right, 6, 9, 7), with an inset when the construction's points cluster."""
+    plane = grasp.plane
+    figure, axes = parts.new_axes()
+    section = _section(plan, plane.frame, plane.height)
+    outline = (
+        section.reshape(-1, 2) if len(section) else plane.frame.project(plan.polyhedron.vertices)
+    )
+    view = parts.view_box(np.vstack([outline, *plane.segments]))
+    zoom = parts.zoom_box(_construction_points(plan, grasp), view)
+    _draw_pi_p_content(axes, plan, grasp, section, view, name_points=zoom is None)
+    note = f"$\\Pi_p$ {plane.orientation}; $\\varepsilon$ = {grasp.closure.epsilon:.3g}"
+    parts.finish(axes, view, _title(plan, grasp, f"{note}, Q = {grasp.quality.total:.3f}"))
+    if zoom is not None:
+        inset = figure.add_axes(ZOOM_PLACE)
+        _draw_pi_p_content(inset, plan, grasp, section, zoom, name_points=True)
+        parts.finish_zoom(axes, inset, zoom)
+    return figure
+
+
+ZOOM_PLACE = (0.71, 0.06, 0.27, 0.30)
+"""Where the Π_p inset sits in the figure (fractions), below the legend."""
+
+
+def _construction_points(plan: Plan, grasp: Grasp) -> list:
+    """The 2-D points of §3.3 and §4 inside the grasp plane that may crowd each other."""
+    plane, details = grasp.plane, grasp.construction.details
+    com = plane.frame.project(plan.polyhedron.center_of_mass)
+    named = [details.get(key) for key in ("P_m", "P_m1", "P_m2")]
+    return [plane.c_ua, plane.c_ip, com, grasp.construction.meeting_point, *named]
+
+
+def _draw_pi_p_content(
+    axes: Axes, plan: Plan, grasp: Grasp, section: np.ndarray, view: BaseGeometry,
+    name_points: bool,
+) -> None:  # fmt: skip
+    """Everything of Π_p on ``axes``; ``name_points`` writes the crowded points' names."""
     from matplotlib.collections import LineCollection
 
     plane, construction = grasp.plane, grasp.construction
-    figure, axes = parts.new_axes()
-    section = _section(plan, plane.frame, plane.height)
     axes.add_collection(
         LineCollection(
             section * parts.CM, colors="0.4", linewidths=1, label="object's section by $\\Pi_p$"
         )
     )
-    outline = (
-        section.reshape(-1, 2) if len(section) else plane.frame.project(plan.polyhedron.vertices)
-    )
-    view = parts.view_box(np.vstack([outline, *plane.segments]))
     u_a, p_region = planar.from_convex(plane.u_a), planar.from_convex(plane.p_region)
     parts.draw_region(axes, u_a, facecolor="lightgrey", alpha=0.5, label="$U_a$")
     parts.draw_region(axes, p_region, facecolor="gold", alpha=0.45, label="$P^p$")
@@ -220,14 +256,22 @@ def _draw_pi_p(plan: Plan, grasp: Grasp):
     for index, segment in enumerate(plane.segments):
         label = f"$a_{index + 1}$ ({parts.ROLES[index]}, face {grasp.face_set.ids[index]})"
         parts.draw_region(axes, LineString(segment), color=parts.COLOURS[index], label=label)
-    parts.draw_point(axes, plane.c_ua, "$c_{ua}$ (centroid of $U_a$)", "s", "dimgray", "$c_{ua}$")
+    names = {
+        "c_ua": "$c_{ua}$", "c_ip": "$c_I^p$", "P_m": "$P_m$", "P_I": "$P_I$",
+    } if name_points else {}  # fmt: skip
     parts.draw_point(
-        axes, plane.c_ip, "$c_I^p$ (centroid of $P^p$)", "D", "darkorange", "$c_I^p$", (-18, -14)
+        axes, plane.c_ua, "$c_{ua}$ (centroid of $U_a$)", "s", "dimgray", names.get("c_ua")
     )
+    parts.draw_point(
+        axes, plane.c_ip, "$c_I^p$ (centroid of $P^p$)", "D", "darkorange", names.get("c_ip"),
+        (-18, -14),
+    )  # fmt: skip
     com = plane.frame.project(plan.polyhedron.center_of_mass)
     parts.draw_point(axes, com, "$c_m^p$ (centre of mass)", "P", "black")
+    size = float(np.ptp(np.asarray(view.exterior.coords), axis=0).max())
+    _draw_distances_p(axes, grasp, com, 0.0 if name_points else 0.12 * size)
     if construction.meeting_point is not None:
-        _draw_meeting(axes, grasp, view)
+        _draw_meeting(axes, grasp, view, names)
     else:
         _draw_double(axes, grasp, view)
     for index, point in enumerate(construction.points_2d):
@@ -237,12 +281,37 @@ def _draw_pi_p(plan: Plan, grasp: Grasp):
         parts.arrow(
             axes, point, plane.normals[index], view, parts.COLOURS[index], f"$n_{index + 1}^p$"
         )
-    note = f"$\\Pi_p$ {plane.orientation}; $\\varepsilon$ = {grasp.closure.epsilon:.3g}"
-    parts.finish(axes, view, _title(plan, grasp, f"{note}, Q = {grasp.quality.total:.3f}"))
-    return figure
 
 
-def _draw_meeting(axes: Axes, grasp: Grasp, view: BaseGeometry) -> None:
+def _towards(start: np.ndarray, through: np.ndarray, length: float | None):
+    """The point at ``length`` from ``start`` on the ray through ``through`` (a d_2/d_4 end)."""
+    step = np.asarray(through, dtype=float) - start
+    norm = float(np.linalg.norm(step))
+    if length is None or norm == 0:
+        return None
+    return start + length * step / norm
+
+
+def _draw_distances(axes: Axes, centre, com, d1, d2, plane: str, named_from: float = 0.0):
+    """d_1 (c_m to the centroid) and d_2 (the centroid to the border towards c_m), eq. (2)."""
+    axes.plot([], [], color="0.25", lw=1.0, label="$d_1$..$d_4$ (§3.3 distances)")
+    if d1 is None:
+        return
+    parts.distance(axes, com, centre, f"$d_1^{plane}$", named_from=named_from)
+    end = _towards(centre, com, d2)
+    parts.distance(axes, centre, end, f"$d_2^{plane}$", "0.5", named_from)
+
+
+def _draw_distances_p(axes: Axes, grasp: Grasp, com: np.ndarray, named_from: float) -> None:
+    """d_1^p..d_4^p of eqs. (2) and (4) on Π_p."""
+    plane, measures = grasp.plane, grasp.quality.measures
+    _draw_distances(axes, plane.c_ip, com, measures.d1_p, measures.d2_p, "p", named_from)
+    parts.distance(axes, plane.c_ip, plane.c_ua, "$d_3^p$", "tab:purple", named_from)
+    end = _towards(plane.c_ip, plane.c_ua, measures.d4_p)
+    parts.distance(axes, plane.c_ip, end, "$d_4^p$", "tab:pink", named_from)
+
+
+def _draw_meeting(axes: Axes, grasp: Grasp, view: BaseGeometry, names: dict) -> None:
     """§4.1 (Fig. 6): P_m, Lc^p_1, P_m1, P_m2, P_I and the force lines P_i -> P_I."""
     construction, plane = grasp.construction, grasp.plane
     details = construction.details
@@ -257,7 +326,12 @@ def _draw_meeting(axes: Axes, grasp: Grasp, view: BaseGeometry) -> None:
         lw=1.2,
     )
     parts.draw_point(
-        axes, details.get("P_m"), "$P_m$ (midpoint of $c_I^p$, $c_{ua}$)", "^", "purple", "$P_m$"
+        axes,
+        details.get("P_m"),
+        "$P_m$ (midpoint of $c_I^p$, $c_{ua}$)",
+        "^",
+        "purple",
+        names.get("P_m"),
     )
     for key in ("P_m1", "P_m2"):
         parts.draw_point(axes, details.get(key), "$P_{m1}$, $P_{m2}$", "v", "purple")
@@ -267,7 +341,7 @@ def _draw_meeting(axes: Axes, grasp: Grasp, view: BaseGeometry) -> None:
         axes.plot(
             xy[:, 0], xy[:, 1], color=parts.COLOURS[index], lw=1.5, label="force lines to $P_I$"
         )
-    parts.draw_point(axes, meeting, "$P_I$ (meeting point)", "*", "black", "$P_I$")
+    parts.draw_point(axes, meeting, "$P_I$ (meeting point)", "*", "black", names.get("P_I"))
 
 
 def _draw_double(axes: Axes, grasp: Grasp, view: BaseGeometry) -> None:

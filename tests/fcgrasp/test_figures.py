@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from executor.cli import main
@@ -95,3 +96,52 @@ def test_planning_without_figures_does_not_import_matplotlib():
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, check=False)
     assert result.returncode == 0, result.stderr.decode()
+
+
+def test_zoom_box_only_for_clustered_points():
+    from shapely.geometry import box
+
+    from fcgrasp import figure_parts
+
+    view = box(0.0, 0.0, 0.1, 0.1)  # 10 cm
+    near = [(0.050, 0.050), (0.051, 0.050), None, (0.050, 0.052)]  # within 2 mm
+    zoom = figure_parts.zoom_box(near, view)
+    # Half side max(0.75 · 2 mm, 0.02 · 10 cm) = 2 mm about the points' box centre.
+    assert zoom.bounds == pytest.approx((0.0485, 0.049, 0.0525, 0.053))
+    assert figure_parts.zoom_box([(0.01, 0.01), (0.03, 0.01)], view) is None  # 20% of the view
+    assert figure_parts.zoom_box([(0.05, 0.05)], view) is None
+
+
+def _arrow_lengths(axes) -> dict[str, float]:
+    """The §3.3 distance arrows of an axes by their name: length in cm."""
+    arrows = [a for a in axes.texts if a.arrow_patch and a.arrowprops["arrowstyle"] == "<->"]
+    names = [t.get_text() for t in axes.texts if t.get_text().startswith("$d_")]
+    return {
+        name: float(np.hypot(*np.subtract(arrow.xy, arrow.xyann)))
+        for arrow, name in zip(arrows, names, strict=True)
+    }
+
+
+def test_paper_example_grasp_plane_has_an_inset_and_the_distances_of_its_quality():
+    # Its c_ua, c_I^p, c_m^p, P_m and P_I lie within 3 mm of each other on a 7 cm section.
+    from fcgrasp import figures
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.planner import plan
+
+    result = plan(load_polyhedron(OBJECTS / "paper_example.obj"), mu=0.36)
+    grasp = result.grasps[0]
+    figure = figures._draw_pi_p(result, grasp)
+    main_axes, inset = figure.axes
+    x0, x1 = inset.get_xlim()
+    y0, y1 = inset.get_ylim()
+    for point in (grasp.plane.c_ua, grasp.plane.c_ip, grasp.construction.meeting_point):
+        assert x0 <= point[0] * 100 <= x1 and y0 <= point[1] * 100 <= y1
+    lengths = _arrow_lengths(inset)
+    m = grasp.quality.measures
+    expected = {"$d_1^p$": m.d1_p, "$d_2^p$": m.d2_p, "$d_3^p$": m.d3_p, "$d_4^p$": m.d4_p}
+    assert set(lengths) == set(expected)
+    for name, length in lengths.items():
+        assert length == pytest.approx(expected[name] * 100, rel=1e-9), name
+    # The long ones (d_2^p up to P^p's border, d_4^p to U_a's) are named on the main axes too.
+    assert {t.get_text() for t in main_axes.texts} >= {"$d_2^p$", "$d_4^p$", "$P_1$"}
+    assert "$P_I$" not in {t.get_text() for t in main_axes.texts}
