@@ -85,7 +85,7 @@ def zoom_box(points_2d: list, view: BaseGeometry, share: float = 0.12) -> BaseGe
     if len(points) < 2 or float(np.ptp(points, axis=0).max()) >= share * size:
         return None
     lo, hi = points.min(axis=0), points.max(axis=0)
-    half = max(0.75 * float((hi - lo).max()), 0.02 * size)
+    half = max(0.75 * float((hi - lo).max()), 0.005 * size)
     centre = 0.5 * (lo + hi)
     return shapely_box(*(centre - half), *(centre + half))
 

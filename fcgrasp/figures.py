@@ -13,10 +13,10 @@
   A_i^l, the strips along n_i^l and T^l_123;
 * ``<stem>_grasp<k>_pi_p.png`` for each grasp k (Figs. 5 right, 6, 9): Π_p with
   the object's section, the segments a_i, U_a, P^p, c_ua, c_I^p, and for
-  §4.1 sets P_m, the line Lc^p_1, P_I and the three force lines from the
-  contacts meeting at P_I; for §4.2 sets a'_1, a'_2, c_a'i, L_p3 and P_1..P_3;
-  the distances d_1^p..d_4^p (eqs. 2, 4); and an inset enlarging the
-  construction's points when they crowd each other.
+  §4.1 sets P_m, the lines Lc^p_1, L_pm1 and L_pm2, P_I and the three force
+  lines from the contacts meeting at P_I; for §4.2 sets a'_1, a'_2, c_a'i,
+  L_p3 and P_1..P_3; the distances d_1^p..d_4^p (eqs. 2, 4); and an inset
+  enlarging the construction's points when they crowd each other.
 
 A plan without a grasp gives no figure. Axes are in centimetres with equal
 scales. Matplotlib is imported lazily, inside the drawing functions of
@@ -224,7 +224,7 @@ def _draw_pi_p(plan: Plan, grasp: Grasp):
     return figure
 
 
-ZOOM_PLACE = (0.71, 0.06, 0.27, 0.30)
+ZOOM_PLACE = (0.74, 0.04, 0.24, 0.24)
 """Where the Π_p inset sits in the figure (fractions), below the legend."""
 
 
@@ -312,7 +312,7 @@ def _draw_distances_p(axes: Axes, grasp: Grasp, com: np.ndarray, named_from: flo
 
 
 def _draw_meeting(axes: Axes, grasp: Grasp, view: BaseGeometry, names: dict) -> None:
-    """§4.1 (Fig. 6): P_m, Lc^p_1, P_m1, P_m2, P_I and the force lines P_i -> P_I."""
+    """§4.1 (Fig. 6): P_m, Lc^p_1, L_pm1 and L_pm2 to P_m1 and P_m2, P_I, the force lines."""
     construction, plane = grasp.construction, grasp.plane
     details = construction.details
     parts.draw_line(
@@ -335,6 +335,10 @@ def _draw_meeting(axes: Axes, grasp: Grasp, view: BaseGeometry, names: dict) -> 
     )
     for key in ("P_m1", "P_m2"):
         parts.draw_point(axes, details.get(key), "$P_{m1}$, $P_{m2}$", "v", "purple")
+        if details.get("P_m") is not None and details.get(key) is not None:
+            xy = np.array([details["P_m"], details[key]]) * parts.CM
+            label = "$L_{pm1}$, $L_{pm2}$ (through $P_m$ along $n_1^p$, $n_2^p$)"
+            axes.plot(xy[:, 0], xy[:, 1], color="purple", ls="--", lw=1.0, label=label)
     meeting = construction.meeting_point
     for index, point in enumerate(construction.points_2d):
         xy = np.array([point, meeting]) * parts.CM

@@ -106,8 +106,10 @@ def test_zoom_box_only_for_clustered_points():
     view = box(0.0, 0.0, 0.1, 0.1)  # 10 cm
     near = [(0.050, 0.050), (0.051, 0.050), None, (0.050, 0.052)]  # within 2 mm
     zoom = figure_parts.zoom_box(near, view)
-    # Half side max(0.75 · 2 mm, 0.02 · 10 cm) = 2 mm about the points' box centre.
-    assert zoom.bounds == pytest.approx((0.0485, 0.049, 0.0525, 0.053))
+    # Half side max(0.75 · 2 mm, 0.005 · 10 cm) = 1.5 mm about the points' box centre.
+    assert zoom.bounds == pytest.approx((0.049, 0.0495, 0.052, 0.0525))
+    alike = figure_parts.zoom_box([(0.05, 0.05), (0.05, 0.05)], view)
+    assert alike.bounds == pytest.approx((0.0495, 0.0495, 0.0505, 0.0505))  # 0.5 mm
     assert figure_parts.zoom_box([(0.01, 0.01), (0.03, 0.01)], view) is None  # 20% of the view
     assert figure_parts.zoom_box([(0.05, 0.05)], view) is None
 
