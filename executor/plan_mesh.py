@@ -20,6 +20,7 @@ from shapely.geometry import Point, Polygon
 from fcgrasp.errors import InputError
 
 if TYPE_CHECKING:
+    from executor.reach import Plan
     from fcgrasp.polyhedron import Polyhedron
 
 ON_FACE = 1e-4
@@ -69,6 +70,22 @@ def check_contacts(polyhedron, grasps, name: str, scale: float) -> None:
                 f"deg from its inward normal; at most {ON_FACE * 1e3:g} mm, "
                 f"{math.degrees(NORMAL_ANGLE):g} deg)"
             )
+
+
+def check_plan_on_mesh(plan: Plan) -> None:
+    """:class:`InputError` unless every contact of ``plan`` lies on its face of the plan's mesh.
+
+    What ``fcgrasp reach`` checks before any IK (:func:`check_contacts`), for the commands
+    that read a plan without placing it (``fcgrasp forces``, ``fcgrasp check``): a
+    fingertip off the object got a force answer. The mesh is loaded at the plan's scale
+    and angle tolerance; one that cannot be read is a :class:`~fcgrasp.errors.MeshError`.
+    """
+    from fcgrasp.loading import load_polyhedron
+
+    polyhedron = load_polyhedron(
+        plan.source, scale=plan.scale, angle_tolerance=plan.angle_tolerance
+    )
+    check_contacts(polyhedron, plan.grasps, plan.name, plan.scale)
 
 
 def check_support_on_table(polyhedron, rotation, translation, support_faces) -> None:

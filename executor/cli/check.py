@@ -4,9 +4,13 @@ Input: ``{"mu", "center_of_mass", "contacts": [{"point", "normal"}], "torque_sca
 with inward normals, metres. Without ``torque_scale`` ρ is the largest distance
 from the centre of mass to a contact point. A plan (``fcgrasp plan --json``) is
 taken too: its grasp ``--grasp K`` (default 0) with the plan's μ, centre of mass
-and ρ, so the planner's verdict can be checked again from its file. Exit 0 when
-force-closure, 1 when not, or when the plan has no grasp (``--grasp 0``, with
-the plan's reason), as ``fcgrasp reach`` and ``fcgrasp forces`` answer.
+and ρ, so the planner's verdict can be checked again from its file. Every
+contact of the plan must lie on its face of the plan's mesh (``object.source``
+at ``object.scale``), as ``fcgrasp reach`` checks it: exit 2 otherwise, or when
+the mesh cannot be read. A grasp file names no mesh: its contacts are tested as
+given, on whatever object they are meant to be. Exit 0 when force-closure, 1
+when not, or when the plan has no grasp (``--grasp 0``, with the plan's
+reason), as ``fcgrasp reach`` and ``fcgrasp forces`` answer.
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from executor.cli.common import read_json
+from executor.cli.common import check_plan_mesh, read_json
 from executor.cli.output import print_json
 from executor.json_fields import JsonFields
 from executor.plan_file import grasp_at, grasp_contacts, planned_grasps
@@ -94,7 +98,9 @@ def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
     document = read_json(path)
     fields = JsonFields(path)
     if isinstance(document, dict) and "object" in document and "contacts" not in document:
-        return _from_plan(document, fields, index)
+        grasp = _from_plan(document, fields, index)
+        check_plan_mesh(document, path, fields)
+        return grasp
     fields.schema(document, required=False)
     mu = fields.number(fields.field(document, "mu"), "'mu'")
     com = np.array(fields.vector(fields.field(document, "center_of_mass"), 3, "'center_of_mass'"))

@@ -64,3 +64,13 @@ def read_plan(path: Path) -> tuple[dict, JsonFields]:
     fields = JsonFields(path)
     fields.schema(document)
     return document, fields
+
+
+def check_plan_mesh(document: dict, path: Path, fields: JsonFields) -> None:
+    """:class:`InputError` (or MeshError) unless the contacts of the plan read from ``path``
+    lie on its mesh, found and loaded as ``fcgrasp reach`` does (a relative
+    ``object.source`` that does not exist as given is looked for beside the plan file)."""
+    from executor.plan_mesh import check_plan_on_mesh
+    from executor.reach import parse_plan
+
+    check_plan_on_mesh(parse_plan(document, base=Path(path).parent, fields=fields))

@@ -2,14 +2,16 @@
 
 Reads a plan (``fcgrasp plan --json``): μ and the centre of mass from it, the
 contacts of its grasp ``--grasp K`` (default 0, the best; the number ``fcgrasp
-reach`` reports). Solves the force QP (least squeeze with a friction margin,
-docs/forces.md) in the plan's object frame, with gravity along the outward
-normal of the plan's support face (the object resting on it, as reach and run
-place it; −z without one) unless ``--gravity`` is given. ``--capacity`` adds
-the force-distribution analysis to the output, ``--plot`` writes its picture
-(with or without ``--capacity``). Exit 0 with
-forces, 1 when none exist (or the plan has no grasp), 2 on bad input, 3 when the
-solvers failed on a problem that has forces (an internal failure, not an answer).
+reach`` reports). Every contact of the plan must lie on its face of the plan's
+mesh, as ``fcgrasp reach`` checks it (exit 2 otherwise). Solves the force QP
+(least squeeze with a friction margin, docs/forces.md) in the plan's object
+frame, with gravity along the outward normal of the plan's support face (the
+object resting on it, as reach and run place it; −z without one) unless
+``--gravity`` is given. ``--capacity`` adds the force-distribution analysis to
+the output, ``--plot`` writes its picture (with or without ``--capacity``).
+Exit 0 with forces, 1 when none exist (or the plan has no grasp), 2 on bad
+input, 3 when the solvers failed on a problem that has forces (an internal
+failure, not an answer).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executor.cli.common import read_plan
+from executor.cli.common import check_plan_mesh, read_plan
 from executor.cli.output import format_table, print_json
 from executor.plan_forces import force_problem
 
@@ -84,6 +86,7 @@ def run(args: argparse.Namespace) -> int:
         margin=args.margin,
         cone_sides=args.cone_sides,
     )
+    check_plan_mesh(document, args.plan, fields)
     if problem is None:
         return _no_grasp(args)
     solution = solve_forces(problem, solver=args.solver)

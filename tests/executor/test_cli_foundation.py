@@ -391,6 +391,25 @@ def test_check_reads_a_plan_and_finds_its_epsilon_again(tmp_path, capsys):
     assert code == 2 and "--grasp 2: the plan has 2 grasp(s), numbered 0..1" in err
 
 
+def test_check_of_a_plan_with_a_contact_off_its_mesh_is_exit_2(tmp_path, capsys):
+    # A plan edited by hand, a fingertip 5 mm off the cube, was "force-closure" (exit 0);
+    # reach refused it. check now loads the plan's mesh, as reach does.
+    assert main(["plan", str(CUBE), "--mu", "0.5", "--top", "2", "--json"]) == 0
+    plan = json.loads(capsys.readouterr().out)
+    contact = plan["grasps"][1]["contacts"][0]
+    contact["point"] = (np.array(contact["point"]) - 0.005 * np.array(contact["normal"])).tolist()
+    plan_path = grasp_file(tmp_path, plan, "plan.json")
+    for k in (0, 1):  # the whole plan is input, as for reach: grasp 0 is refused too
+        code, out, err = run(["check", plan_path, "--grasp", str(k)], capsys)
+        assert_one_line_error(code, out, err, f"{plan_path}: grasps[1] finger 1: the contact")
+        assert f"is not on its face of the mesh at scale 1 (face {contact['face']}: 5 mm" in err
+    plan["object"]["source"] = "absent.stl"
+    plan_path = grasp_file(tmp_path, plan, "plan.json")
+    code, out, err = run(["check", plan_path], capsys)
+    message = f"{plan_path}: object.source absent.stl: no such file (nor {tmp_path}/absent.stl)"
+    assert_one_line_error(code, out, err, message)
+
+
 def test_check_of_a_plan_without_a_grasp_is_a_negative_answer(tmp_path, capsys):
     # A regular tetrahedron at mu = 4 has no grasp (tests/fcgrasp/test_planner.py). check said
     # "--grasp 0: the plan has 0 grasp(s)" with exit 2, where reach and forces exit 1.

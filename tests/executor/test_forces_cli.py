@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
 
 from executor.cli import main
 from executor.cli.output import to_jsonable
@@ -25,8 +26,21 @@ CONTACTS = [
 OBJECTS = Path(__file__).resolve().parents[2] / "scenarios" / "objects"
 
 
+OUTWARD = [(-1, 0, 0), (1, 0, 0), (0, -1, 0), (0, 1, 0), (0, 0, -1), (0, 0, 1)]
+"""The cube's faces in id order: 0 at x = -A, 1 at x = +A, 2 at y = -A (as CONTACTS name them)."""
+
+
+def write_cube(directory: Path) -> None:
+    """cube.obj, the plans' mesh: 2 A wide, centred on the origin, faces numbered as OUTWARD."""
+    cube = trimesh.creation.box(extents=[2 * A] * 3)
+    side = [OUTWARD.index(tuple(n)) for n in np.rint(cube.face_normals).astype(int).tolist()]
+    order = np.argsort(side, kind="stable")  # a face's id is the rank of its first triangle
+    trimesh.Trimesh(cube.vertices, cube.faces[order], process=False).export(directory / "cube.obj")
+
+
 def write_plan(tmp_path, grasp="default", **changes):
     grasp = {"contacts": CONTACTS} if grasp == "default" else grasp
+    write_cube(tmp_path)  # object.source, found beside the plan as fcgrasp reach finds it
     document = {
         "schema": 1,
         "object": {"source": "cube.obj", "scale": 1.0, "center_of_mass": [0, 0, 0]},
@@ -213,6 +227,7 @@ def test_plot_path_that_cannot_be_created_is_exit_2_before_solving(tmp_path, cap
 def test_support_face_gravity_is_9_81_whatever_the_normals_length(tmp_path, capsys, normal):
     # [0, 0, 2] doubled g and [0, 0, 0] made the object weightless, silently.
     obj = {
+        "source": "cube.obj",
         "center_of_mass": [0, 0, 0],
         "support_faces": [4],
         "faces": [{"id": 4, "normal": normal}],
@@ -223,6 +238,7 @@ def test_support_face_gravity_is_9_81_whatever_the_normals_length(tmp_path, caps
 
 def test_support_face_without_a_direction_is_exit_2(tmp_path, capsys):
     obj = {
+        "source": "cube.obj",
         "center_of_mass": [0, 0, 0],
         "support_faces": [4],
         "faces": [{"id": 4, "normal": [0, 0, 0]}],
@@ -306,6 +322,63 @@ def test_wrong_fingers_and_missing_file_are_exit_2(tmp_path, capsys):
     assert main(["forces", str(write_plan(tmp_path, grasp=grasp)), "--mass", "1"]) == 2
     assert main(["forces", str(tmp_path / "none.json"), "--mass", "1"]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            {"point": [A + 0.005, 0, 0]},
+            "the contact [0.055, 0.0, 0.0] with normal [-1.0, 0.0, 0.0] is not on its face of "
+            "the mesh at scale 1 (face 1: 5 mm off it, normal 0 deg from its inward normal",
+        ),
+        ({"point": [A, 0.07, 0]}, "is not on its face of the mesh at scale 1 (face 1: 20 mm"),
+        ({"normal": [-0.99, 0.141, 0]}, "normal 8.11 deg from its inward normal; at most"),
+        ({"face": 2}, "is not on its face of the mesh at scale 1 (face 2: 50 mm off it"),
+        ({"face": 9}, "grasps[0] finger 2: face 9 does not exist (faces are 0..5)"),
+    ],
+)
+def test_a_contact_off_the_mesh_is_exit_2_as_in_reach(tmp_path, capsys, change, message):
+    # A plan edited by hand, its fingertip off the object, got forces (exit 0); reach said
+    # this (executor.plan_mesh.check_contacts), forces now loads the plan's mesh too.
+    path = write_plan(tmp_path, grasp={"contacts": [{**CONTACTS[0], **change}, *CONTACTS[1:]]})
+    code = main(["forces", str(path), "--mass", "0.2"])
+    captured = capsys.readouterr()
+    assert code == 2 and captured.out == "" and captured.err.count("\n") == 1
+    assert captured.err.startswith(f"fcgrasp: error: {path}: grasps[0] finger 2: ")
+    assert message in captured.err
+
+
+def test_a_plan_is_read_as_reach_reads_it_its_normals_unit(tmp_path, capsys):
+    # The QP normalised [-2, 0, 0]; reach refuses it, and forces checks the plan as reach.
+    path = write_plan(
+        tmp_path, grasp={"contacts": [{**CONTACTS[0], "normal": [-2, 0, 0]}, *CONTACTS[1:]]}
+    )
+    assert main(["forces", str(path), "--mass", "0.2"]) == 2
+    err = capsys.readouterr().err
+    assert "grasps[0]: the normal of finger 2 has length 2; a unit vector" in err
+
+
+def test_a_plan_at_another_scale_than_its_mesh_is_exit_2(tmp_path, capsys):
+    obj = {"source": "cube.obj", "scale": 2.0, "center_of_mass": [0, 0, 0]}
+    code = main(["forces", str(write_plan(tmp_path, object=obj)), "--mass", "0.2"])
+    err = capsys.readouterr().err
+    assert code == 2 and "finger 1: the contact [-0.05, 0.0, 0.0]" in err
+    assert "is not on its face of the mesh at scale 2 (face 0: 50 mm off it" in err
+
+
+@pytest.mark.parametrize("grasp", ["default", None])
+def test_a_plan_whose_mesh_is_missing_is_exit_2_as_in_reach(tmp_path, capsys, grasp):
+    # Without the mesh nothing says the contacts are on the object: bad input, reach's line,
+    # with a grasp or without one (bad input is exit 2 before any answer).
+    path = write_plan(tmp_path, grasp=grasp)
+    (tmp_path / "cube.obj").unlink()
+    code = main(["forces", str(path), "--mass", "0.2"])
+    err = capsys.readouterr().err
+    assert code == 2 and err == (
+        f"fcgrasp: error: {path}: object.source cube.obj: no such file (nor {tmp_path}/cube.obj)\n"
+    )
+    assert main(["reach", str(path)]) == 2 and capsys.readouterr().err == err
 
 
 @pytest.mark.parametrize(
