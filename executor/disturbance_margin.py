@@ -25,17 +25,30 @@ normal force may be a rounding −2e-17 N, which no limit accepts).
 disturbance uses (< 1: the planned forces hold it by their margins alone);
 ``load_limit`` likewise. None (JSON null) when the capacity is 0: no multiple
 of the disturbance is resisted, however small.
+
+A disturbance with ``load_squeeze`` null or >= 1 is more than the planned
+squeeze resists by friction alone: the run warns of it
+(:func:`warn_unresisted`, :class:`DisturbanceWarning`) before the simulation,
+which may then report the object dropped. It may also hold: the squeeze capacity
+is a lower bound, since the normal forces do change in the simulation as the
+contacts and the PD's stiffness let them (docs/scenarios.md).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
 from executor.capacity import resistible_magnitude
 from executor.force_problem import ForceProblem, constraint_matrices
 from executor.force_solution import SOLVER_DUST
+from fcgrasp.errors import FcgraspWarning
+
+
+class DisturbanceWarning(FcgraspWarning):
+    """A disturbance beyond what the planned squeeze resists by friction alone."""
 
 
 def _load(problem: ForceProblem | None, direction: np.ndarray) -> float | None:
@@ -89,3 +102,35 @@ def squeeze_problem(problem: ForceProblem, normal_forces: np.ndarray) -> ForcePr
         f_min=held,
         f_max=held,
     )
+
+
+def warn_unresisted(loads: list[dict], scenario: str) -> None:
+    """A :class:`DisturbanceWarning` for each of :func:`disturbance_loads` that the planned
+    squeeze cannot resist (``load_squeeze`` null or >= 1), naming its scenario key and by how
+    much; the limit capacity says whether fingers pressing harder, within f_max, could."""
+    for k, load in enumerate(loads):
+        squeeze, limit = load["load_squeeze"], load["load_limit"]
+        if squeeze is not None and squeeze < 1:
+            continue
+        if squeeze is None:
+            beyond = "is beyond the planned squeeze, which resists none of it by friction alone"
+        else:
+            beyond = f"is {squeeze:.3g} times what the planned squeeze resists by friction alone"
+        could = "would" if limit is not None and limit < 1 else "would not"
+        warnings.warn(
+            f"scenario {scenario!r}: execution.disturbances[{k}] (force {_vector(load['force'])} "
+            f"N, torque {_vector(load['torque'])} N m) {beyond} (load_squeeze {_shown(squeeze)}; "
+            f"fingers pressing up to f_max {could} resist it: load_limit {_shown(limit)}), and "
+            "the controller keeps the planned forces: the object may move in the hand",
+            DisturbanceWarning,
+            stacklevel=2,
+        )
+
+
+def _shown(value: float | None) -> str:
+    """A load as result.json writes it: null for None (a capacity of 0), else 3 digits."""
+    return "null" if value is None else f"{value:.3g}"
+
+
+def _vector(values) -> str:
+    return "[" + ", ".join(f"{v:g}" for v in values) + "]"

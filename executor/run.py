@@ -185,7 +185,7 @@ def reach_and_approach(hand, plan, pose_values, settings=None):
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
-    from executor.disturbance_margin import disturbance_loads
+    from executor.disturbance_margin import disturbance_loads, warn_unresisted
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
     from executor.hand import default_hand, load_hand
@@ -286,6 +286,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
             f"infeasible: joint {torques.worst_joint} needs more than its effort limit", "forces"
         )
 
+    warn_unresisted(loads, scenario.name)  # before the run that may then drop the object
     t = time.perf_counter()
     mesh = polyhedron.mesh
     to_execute = GraspToExecute(

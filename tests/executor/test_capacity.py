@@ -22,7 +22,12 @@ import pytest
 
 from executor.capacity import fibonacci_sphere, grasp_capacity, limit_scale
 from executor.capacity_plot import plot_capacity
-from executor.disturbance_margin import disturbance_loads, squeeze_problem
+from executor.disturbance_margin import (
+    DisturbanceWarning,
+    disturbance_loads,
+    squeeze_problem,
+    warn_unresisted,
+)
 from executor.force_problem import ForceProblem
 from executor.forces import solve_forces
 from executor.sim_types import Disturbance
@@ -153,3 +158,43 @@ def test_squeeze_load_leaves_out_a_finger_that_does_not_press():
     assert squeeze_problem(problem, np.zeros(3)) is None
     (idle,) = disturbance_loads(problem, np.zeros(3), np.eye(3), [push, Disturbance()])[:1]
     assert idle["load_squeeze"] is None and idle["load_limit"] is not None
+
+
+def test_a_disturbance_beyond_the_squeeze_is_warned_of_with_its_load():
+    # f_min 0 or a light squeeze: load_squeeze null or >= 1, and the run's first word of it was
+    # "dropped ... moved in the hand". The squeeze along -z is 2 μ N - m g = 0.089 N here.
+    problem = cube_problem(mass=0.1)
+    normal = np.array([1.07, 1.07, 0.0])
+    disturbances = [
+        Disturbance(force=(0.0, 0.0, -0.05)),  # within: no warning
+        Disturbance(force=(0.0, 0.0, -0.5)),  # 5.6 times the squeeze, 3 % of the limits'
+        Disturbance(force=(0.0, 0.0, -50.0)),  # beyond f_max too
+    ]
+    loads = disturbance_loads(problem, normal, np.eye(3), disturbances)
+    with pytest.warns(DisturbanceWarning) as caught:
+        warn_unresisted(loads, "cube")
+    first, second = (str(w.message) for w in caught)
+    assert first == (
+        "scenario 'cube': execution.disturbances[1] (force [0, 0, -0.5] N, torque [0, 0, 0] N m) "
+        f"is {loads[1]['load_squeeze']:.3g} times what the planned squeeze resists by friction "
+        f"alone (load_squeeze {loads[1]['load_squeeze']:.3g}; fingers pressing up to f_max would "
+        f"resist it: load_limit {loads[1]['load_limit']:.3g}), and the controller keeps the "
+        "planned forces: the object may move in the hand"
+    )
+    assert "5.62 times" in first and loads[1]["load_limit"] < 1 <= loads[2]["load_limit"]
+    assert second.startswith("scenario 'cube': execution.disturbances[2] (force [0, 0, -50] N")
+    assert "f_max would not resist it: load_limit" in second
+
+
+def test_a_squeeze_that_resists_nothing_is_warned_of_as_null():
+    problem = cube_problem(mass=0.1)
+    (load,) = disturbance_loads(problem, np.zeros(3), np.eye(3), [Disturbance(torque=(0, 0, 1))])
+    assert load["load_squeeze"] is None  # no finger presses
+    with pytest.warns(DisturbanceWarning) as caught:
+        warn_unresisted([load], "cube")
+    (message,) = (str(w.message) for w in caught)
+    assert message.startswith(
+        "scenario 'cube': execution.disturbances[0] (force [0, 0, 0] N, torque [0, 0, 1] N m) is "
+        "beyond the planned squeeze, which resists none of it by friction alone (load_squeeze "
+        "null; fingers pressing up to f_max "
+    )

@@ -159,7 +159,10 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
 def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     code = main(["run", str(ROOT / "scenarios" / "push_too_hard.toml"), "--out", str(tmp_path)])
     assert code == 1
-    assert "dropped" in capsys.readouterr().out
+    captured = capsys.readouterr()
+    assert "dropped" in captured.out
+    (warning,) = captured.err.splitlines()  # one line, the CLI's form of a project warning
+    assert warning.startswith("fcgrasp: warning: scenario 'push_too_hard': execution.disturb")
     result = json.loads((tmp_path / "result.json").read_text())
     assert "it fell: it ended on the table" in result["reason"]
     assert result["stage"] == "simulate" and not result["held"]
@@ -167,6 +170,41 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     assert push["load_squeeze"] > 5  # 5 times what the planned squeeze resists
     assert push["max_relative_to_hand"] > 0.01
     assert result["phases"]["lift"]["relative_to_hand"] < 0.002  # held until the push
+
+
+@pytest.mark.parametrize(
+    ("scenario", "warned"),
+    [
+        ("box.toml", []),  # both disturbances at half the squeeze capacity
+        ("push_too_hard.toml", ["execution.disturbances[0] (force [0, 0, -2.5] N, torque [0, 0, "
+                                "0] N m) is 5.39 times what the planned squeeze resists"]),
+    ],
+)  # fmt: skip
+def test_a_disturbance_the_squeeze_cannot_resist_is_warned_of_before_the_simulation(
+    tmp_path, monkeypatch, scenario, warned
+):
+    # The run's first word of it was "dropped: ... relative to the hand", after the simulation.
+    import warnings
+
+    import executor.simulation
+    from executor.disturbance_margin import DisturbanceWarning
+    from executor.run import run_scenario
+    from executor.scenario import load_scenario
+
+    class Simulated(Exception):
+        """The simulation was reached: stop there, with the warnings issued so far."""
+
+    def simulate(*args, **kwargs):
+        raise Simulated([str(w.message) for w in caught if w.category is DisturbanceWarning])
+
+    monkeypatch.setattr(executor.simulation, "simulate", simulate)
+    with warnings.catch_warnings(record=True) as caught, pytest.raises(Simulated) as reached:
+        warnings.simplefilter("always")
+        run_scenario(load_scenario(ROOT / "scenarios" / scenario), tmp_path)
+    (before,) = reached.value.args
+    assert len(before) == len(warned)
+    for message, expected in zip(before, warned, strict=True):
+        assert message.startswith(f"scenario {Path(scenario).stem!r}: {expected}")
 
 
 def test_a_run_removes_the_previous_runs_files_and_nothing_else(tmp_path, capsys):
