@@ -30,6 +30,14 @@ def planned_grasps(document: dict, fields: JsonFields) -> list[dict]:
     return fields.objects(grasps, "grasps")
 
 
+def no_grasp_reason(document: dict) -> str:
+    """Why a plan without grasps has none, for every command that reads a plan: "the plan has
+    no grasp", then the plan's own ``reason`` in brackets when it gives one (``fcgrasp plan``
+    writes the planner's)."""
+    reason = document.get("reason")
+    return "the plan has no grasp" + (f" ({reason})" if isinstance(reason, str) else "")
+
+
 def grasp_at(grasps: list[dict], index: int, fields: JsonFields) -> dict:
     """Grasp ``index`` (``--grasp K``) of :func:`planned_grasps`; InputError when out of range."""
     if not 0 <= index < len(grasps):

@@ -24,7 +24,7 @@ import numpy as np
 from executor.cli.common import check_plan_mesh, read_json
 from executor.cli.output import print_json
 from executor.json_fields import JsonFields
-from executor.plan_file import grasp_at, grasp_contacts, planned_grasps
+from executor.plan_file import grasp_at, grasp_contacts, no_grasp_reason, planned_grasps
 from fcgrasp.errors import InputError
 
 
@@ -129,10 +129,7 @@ def _from_plan(document: dict, fields: JsonFields, index: int) -> GraspToCheck |
     com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
     grasps = planned_grasps(document, fields)
     if not grasps and index == 0:
-        reason = document.get("reason")
-        return NoGrasp(
-            "the plan has no grasp" + (f" ({reason})" if isinstance(reason, str) else "")
-        )
+        return NoGrasp(no_grasp_reason(document))
     grasp = grasp_at(grasps, index, fields)
     key = f"grasps[{index}]"
     contacts = grasp_contacts(fields, grasp, key)

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from executor.cli.common import check_plan_mesh, read_plan
 from executor.cli.output import format_table, print_json
+from executor.plan_file import no_grasp_reason
 from executor.plan_forces import force_problem
 
 NOT_PRESSING = "n/a (f_n = 0)"
@@ -88,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     )
     check_plan_mesh(document, args.plan, fields)
     if problem is None:
-        return _no_grasp(args)
+        return _no_grasp(args, document)
     solution = solve_forces(problem, solver=args.solver)
     capacity = None
     if solution.ok and (args.capacity or args.plot):
@@ -156,12 +157,13 @@ def _plot(capacity, path: Path) -> None:
         raise InputError(f"--plot {path}: cannot write ({error.strerror or error})") from None
 
 
-def _no_grasp(args: argparse.Namespace) -> int:
-    reason = "the plan has no grasp"
+def _no_grasp(args: argparse.Namespace, document: dict) -> int:
+    """The answer for a plan without a grasp: its reason, as ``fcgrasp check`` gives it."""
+    reason = no_grasp_reason(document)
     if args.json:
         print_json({"status": "infeasible", "reason": reason, "fingers": [], "capacity": None})
     else:
-        print(f"infeasible: {reason}")
+        print(f"no grasp: {reason}")
     return 1
 
 

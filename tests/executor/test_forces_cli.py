@@ -193,6 +193,21 @@ def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
     assert code == 1 and document["reason"] == "the plan has no grasp"
 
 
+def test_plan_without_a_grasp_gives_the_plans_reason_as_check_does(tmp_path, capsys):
+    # forces said "infeasible: the plan has no grasp", check "no grasp: ... (<its reason>)".
+    assert main(["plan", str(OBJECTS / "tetrahedron.stl"), "--mu", "4", "--json"]) == 1
+    path = tmp_path / "plan.json"
+    path.write_text(capsys.readouterr().out)
+    expected = f"the plan has no grasp ({json.loads(path.read_text())['reason']})"
+    assert expected.startswith("the plan has no grasp (no accepted set has a grasp plane")
+    assert main(["forces", str(path), "--mass", "0.1"]) == 1
+    assert capsys.readouterr().out == f"no grasp: {expected}\n"
+    code, document = run_json(capsys, path, "--mass", 0.1)
+    assert code == 1 and document["status"] == "infeasible" and document["reason"] == expected
+    assert main(["check", str(path)]) == 1
+    assert capsys.readouterr().out == f"no grasp: {expected}\n"
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
