@@ -3,7 +3,8 @@
 Plain data for :func:`executor.simulation.simulate`: the time step, phase
 durations, gains and disturbances of the run (:class:`SimSettings`,
 :class:`Disturbance`), the object and the hand's grasp
-(:class:`GraspToExecute`), the verdict with what happened on the way
+(:class:`GraspToExecute`), what the verdict reads of the run
+(:class:`RunRecord`), the verdict with what happened on the way
 (:class:`SimResult`), and the hold steps each disturbance acts in
 (:func:`disturbance_steps`).
 """
@@ -75,6 +76,23 @@ class GraspToExecute:
     points: np.ndarray
     normals: np.ndarray
     approach: Approach | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class RunRecord:
+    """What the verdict (:mod:`executor.sim_verdict`) reads of a finished simulation.
+
+    The grasp executed, the fingertip radius (m), the planned fingertip forces (3, 3) in
+    the world frame, the hand links that touched the object (name -> first phase and
+    largest normal force), the approach taken and the object's collision shape.
+    """
+
+    grasp: GraspToExecute
+    tip_radius: float
+    planned_world: np.ndarray
+    touched: dict[str, dict]
+    approach: Approach
+    collision_shape: str
 
 
 @dataclass

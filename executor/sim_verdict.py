@@ -18,16 +18,12 @@ fingertip centre is within :data:`CONTACT_TOLERANCE` (3 mm) of its planned place
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from executor.hand import Hand
 from executor.kinematics import fingertips
-from executor.sim_types import SimResult
-
-if TYPE_CHECKING:
-    from executor.simulation import _Run
+from executor.sim_types import RunRecord, SimResult
 
 HELD_DISTANCE = 0.01
 HELD_ANGLE = math.radians(10.0)
@@ -154,7 +150,7 @@ def placement_reason(placed: dict) -> str | None:
     return None
 
 
-def where_it_ended(run: _Run, end_pose: np.ndarray, rest_pose: np.ndarray) -> str:
+def where_it_ended(run: RunRecord, end_pose: np.ndarray, rest_pose: np.ndarray) -> str:
     """On the table (its lowest point within :data:`ON_TABLE` of z = 0) and how far its
     centre of mass is from where it rested, or still off the table, in the hand."""
     lowest = float(np.min(run.grasp.mesh.vertices @ end_pose[2, :3] + end_pose[2, 3]))
@@ -166,13 +162,13 @@ def where_it_ended(run: _Run, end_pose: np.ndarray, rest_pose: np.ndarray) -> st
     return f"it moved in the hand: it ended off the table, lowest point {lowest * 1e3:.1f} mm up"
 
 
-def verdict(run: _Run, samples: dict, peaks: Peaks) -> SimResult:
+def verdict(run: RunRecord, samples: dict, peaks: Peaks) -> SimResult:
     """Held: the grasp at the end of the squeeze is the planned one (:func:`placement_reason`)
     and the object stayed within the limits of its squeeze-end pose in the hand all
     through lift and hold (sampled as :meth:`Peaks.due` says and at each phase's end)."""
     distance, angle = peaks.largest
     placed = placement(run.grasp, samples["squeeze_pose"], samples["squeeze_tips"],
-                       run.hand.tip_radius)  # fmt: skip
+                       run.tip_radius)  # fmt: skip
     reason = placement_reason(placed)
     if reason is None and not (distance < HELD_DISTANCE and angle < HELD_ANGLE):
         ended = where_it_ended(run, samples["hold_pose"], samples["settle_pose"])

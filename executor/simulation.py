@@ -37,7 +37,14 @@ from executor.native_output import redirected_output
 from executor.sim_hand import HandBody, load_hand_body
 from executor.sim_log import StepLog, render_picture, start_state_logs, stop_state_logs
 from executor.sim_object import create_object_body, pose_from_pybullet, push
-from executor.sim_types import GraspToExecute, SimResult, SimSettings, disturbance_steps, steps_of
+from executor.sim_types import (
+    GraspToExecute,
+    RunRecord,
+    SimResult,
+    SimSettings,
+    disturbance_steps,
+    steps_of,
+)
 from executor.sim_verdict import Peaks, relative, tips_in_object, verdict
 from executor.torques import hand_torques
 
@@ -108,6 +115,13 @@ class _Run:
         self.last_torques = np.zeros(9)
 
     # -- state ------------------------------------------------------------------
+    def record(self) -> RunRecord:
+        """What the verdict reads of this run (:func:`executor.sim_verdict.verdict`)."""
+        return RunRecord(
+            self.grasp, self.hand.tip_radius, self.planned_world, self.touched, self.approach,
+            self.collision_shape,
+        )  # fmt: skip
+
     def object_pose(self) -> np.ndarray:
         position, orientation = self.p.getBasePositionAndOrientation(
             self.object, physicsClientId=self.client
@@ -267,7 +281,7 @@ def simulate(
             walls[phase] = time.perf_counter() - wall
         if out_dir is not None:
             render_picture(run.client, Path(out_dir) / "grasp.png", run.object_pose()[:3, 3])
-        result = verdict(run, samples, peaks)
+        result = verdict(run.record(), samples, peaks)
     finally:
         run.close()
     result.phases, result.phase_wall_times = phases, walls
