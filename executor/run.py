@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from executor.cli.output import SCHEMA, to_jsonable
+from executor.json_output import SCHEMA, to_jsonable
 from executor.object_pose import TABLE_TOLERANCE
 from executor.scenario import Scenario, check_mass
 from fcgrasp.errors import FcgraspError, InputError

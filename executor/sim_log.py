@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from executor.cli.output import to_jsonable
+from executor.json_output import to_jsonable
 
 
 class StepLog:
