@@ -117,6 +117,7 @@ def resting_on_support(
     to a turn about z and a shift along the table, which leave reachability
     unchanged (the wrist is free).
     """
+    from executor.reach import object_pose  # reach imports this module when it places a plan
     from fcgrasp.support import pose_on_face, table_support_faces
 
     if support_faces is None:
@@ -124,7 +125,7 @@ def resting_on_support(
     vertices = np.asarray(polyhedron.vertices, dtype=float)
     standing = table_support_faces(polyhedron.faces, vertices, polyhedron.angle_tolerance)
     if not support_faces or set(support_faces) & set(standing):
-        pose = pin.SE3(np.eye(3), np.array([0.0, 0.0, -float(vertices[:, 2].min())]))
+        pose = object_pose(None, float(vertices[:, 2].min()))  # as it stands, lowest on z = 0
     else:
         transform = pose_on_face(polyhedron, support_faces[0])
         pose = pin.SE3(transform[:3, :3], transform[:3, 3])
