@@ -66,7 +66,16 @@ def scenario_key(key: str):
 
 
 def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> tuple[int, ...]:
-    """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z)."""
+    """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z).
+
+    A face counts when its inward normal is within 1 deg of +z and its centroid within
+    ``tolerance`` of z = 0 (a run passes TABLE_TOLERANCE, 1 mm). Looser on purpose than
+    :func:`fcgrasp.support.table_support_faces`, the rule for a mesh as it stands (every
+    corner within 1e-6 of its size of z = min z): an explicit pose is typed by hand and
+    rounded, which tilts the face the object rests on and leaves it a fraction of a
+    millimetre off the table; PyBullet's settle takes that out (TABLE_TOLERANCE), and the
+    face must stay out of the planner's reach all the same.
+    """
     ids = []
     for face in polyhedron.faces:
         normal = pose[:3, :3] @ np.asarray(face.normal)

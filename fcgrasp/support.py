@@ -29,6 +29,13 @@ def table_support_faces(
     only that flat: its corners may stand up to its extent times
     sin(angle_tolerance) off its plane (a scanned or noisy bottom), so that
     much is allowed above z = min z, besides 1e-6 of the object's size.
+
+    This is the rule for a mesh as it stands (the planner's support faces). A run
+    places the object by its scenario's pose and uses its own, looser rule on
+    purpose (``executor.run.support_faces_at``): a pose typed by hand is rounded,
+    so the face it rests on is tilted and off z = 0 by a fraction of a millimetre,
+    which this exact test of every corner would refuse (the shipped box rolled by
+    0.001 rad has no support face by this rule, its bottom by the run's).
     """
     z_min = float(vertices[:, 2].min())
     exact = 1e-6 * float(np.ptp(vertices, axis=0).max())
