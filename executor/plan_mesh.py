@@ -20,6 +20,7 @@ from shapely.geometry import Point, Polygon
 from fcgrasp.errors import InputError
 
 if TYPE_CHECKING:
+    from executor.reach import Plan
     from fcgrasp.polyhedron import Polyhedron
 
 ON_FACE = 1e-4
@@ -71,6 +72,22 @@ def check_contacts(polyhedron, grasps, name: str, scale: float) -> None:
             )
 
 
+def check_plan_on_mesh(plan: Plan) -> None:
+    """:class:`InputError` unless every contact of ``plan`` lies on its face of the plan's mesh.
+
+    What ``fcgrasp reach`` checks before any IK (:func:`check_contacts`), for the commands
+    that read a plan without placing it (``fcgrasp forces``, ``fcgrasp check``): a
+    fingertip off the object got a force answer. The mesh is loaded at the plan's scale
+    and angle tolerance; one that cannot be read is a :class:`~fcgrasp.errors.MeshError`.
+    """
+    from fcgrasp.loading import load_polyhedron
+
+    polyhedron = load_polyhedron(
+        plan.source, scale=plan.scale, angle_tolerance=plan.angle_tolerance
+    )
+    check_contacts(polyhedron, plan.grasps, plan.name, plan.scale)
+
+
 def check_support_on_table(polyhedron, rotation, translation, support_faces) -> None:
     """:class:`InputError` unless every support face, in the order given, lies on z = 0
     with the object at (``rotation``, ``translation``)."""
@@ -100,6 +117,7 @@ def resting_on_support(
     to a turn about z and a shift along the table, which leave reachability
     unchanged (the wrist is free).
     """
+    from executor.reach import object_pose  # reach imports this module when it places a plan
     from fcgrasp.support import pose_on_face, table_support_faces
 
     if support_faces is None:
@@ -107,7 +125,7 @@ def resting_on_support(
     vertices = np.asarray(polyhedron.vertices, dtype=float)
     standing = table_support_faces(polyhedron.faces, vertices, polyhedron.angle_tolerance)
     if not support_faces or set(support_faces) & set(standing):
-        pose = pin.SE3(np.eye(3), np.array([0.0, 0.0, -float(vertices[:, 2].min())]))
+        pose = object_pose(None, float(vertices[:, 2].min()))  # as it stands, lowest on z = 0
     else:
         transform = pose_on_face(polyhedron, support_faces[0])
         pose = pin.SE3(transform[:3, :3], transform[:3, 3])

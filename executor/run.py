@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from executor.cli.output import SCHEMA, to_jsonable
+from executor.json_output import SCHEMA, to_jsonable
 from executor.object_pose import TABLE_TOLERANCE
 from executor.scenario import Scenario, check_mass
 from fcgrasp.errors import FcgraspError, InputError
@@ -66,7 +66,16 @@ def scenario_key(key: str):
 
 
 def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> tuple[int, ...]:
-    """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z)."""
+    """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z).
+
+    A face counts when its inward normal is within 1 deg of +z and its centroid within
+    ``tolerance`` of z = 0 (a run passes TABLE_TOLERANCE, 1 mm). Looser on purpose than
+    :func:`fcgrasp.support.table_support_faces`, the rule for a mesh as it stands (every
+    corner within 1e-6 of its size of z = min z): an explicit pose is typed by hand and
+    rounded, which tilts the face the object rests on and leaves it a fraction of a
+    millimetre off the table; PyBullet's settle takes that out (TABLE_TOLERANCE), and the
+    face must stay out of the planner's reach all the same.
+    """
     ids = []
     for face in polyhedron.faces:
         normal = pose[:3, :3] @ np.asarray(face.normal)
@@ -185,7 +194,7 @@ def reach_and_approach(hand, plan, pose_values, settings=None):
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
-    from executor.disturbance_margin import disturbance_loads
+    from executor.disturbance_margin import disturbance_loads, warn_unresisted
     from executor.force_problem import ForceProblem
     from executor.forces import solve_forces
     from executor.hand import default_hand, load_hand
@@ -286,6 +295,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
             f"infeasible: joint {torques.worst_joint} needs more than its effort limit", "forces"
         )
 
+    warn_unresisted(loads, scenario.name)  # before the run that may then drop the object
     t = time.perf_counter()
     mesh = polyhedron.mesh
     to_execute = GraspToExecute(
