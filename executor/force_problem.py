@@ -125,7 +125,7 @@ def constraint_matrices(problem: ForceProblem, margin: float | None = None) -> C
     """The matrices of ``problem`` with the pyramid of (1 − margin) μ (default: its margin)."""
     margin = problem.margin if margin is None else margin
     mu_planned = problem.mu * (1.0 - max(margin, MARGIN_FLOOR))
-    frames = contact_frames(problem.normals)
+    frames = contact_frames(problem.points, problem.normals, problem.center_of_mass)
     return ConstraintMatrices(
         frames=frames,
         grasp=grasp_map(problem.points, problem.center_of_mass),

@@ -5,35 +5,21 @@ inward normal n_i and pushes on it with a force f_i (newtons, object frame).
 The forces are stacked as f = [f_1; f_2; ...] (3k values). All wrenches are
 [force; torque] about the object's centre of mass c, in N and N·m.
 
-This module is the force QP's own copy of the grasp model; it deliberately
-shares no code with :mod:`fcgrasp.closure` (the independent closure test), but
-uses its tangent basis, so that the pyramid's edges are the closure test's cone
-edges for every m (a test compares them).
+This module is the force QP's own copy of the grasp model (grasp map, pyramid
+faces, margins), with one exception: the contact frames are
+:func:`fcgrasp.closure.contact_frames`, the closure test's, so that the
+pyramid's edges are the closure test's cone edges for every m and both turn
+with the grasp (a test compares them).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from fcgrasp.closure import contact_frames as contact_frames
+
 STANDARD_GRAVITY = (0.0, 0.0, -9.81)
 """m/s², along −z of the object frame (DESIGN.md: a mesh stands as given)."""
-
-
-def contact_frames(normals: np.ndarray) -> np.ndarray:
-    """The (k, 3, 3) rotations R_i = [t1 | t2 | n] of the contacts (columns).
-
-    n is the unit inward normal; t1 = n × e / |n × e| with e the world axis
-    least aligned with n (the first of x, y, z on ties), t2 = n × t1, so the
-    frame is right-handed and deterministic (fcgrasp.closure's basis). A force in the contact frame
-    (f_t1, f_t2, f_n) is R_i @ it in the object frame.
-    """
-    normals = np.asarray(normals, dtype=float).reshape(-1, 3)
-    n = normals / np.linalg.norm(normals, axis=1, keepdims=True)
-    seeds = np.eye(3)[np.argmin(np.abs(n), axis=1)]
-    t1 = np.cross(n, seeds)
-    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-    t2 = np.cross(n, t1)
-    return np.stack([t1, t2, n], axis=2)
 
 
 def grasp_map(points: np.ndarray, center: np.ndarray) -> np.ndarray:

@@ -2,7 +2,9 @@
 
 Hard-finger point contacts with Coulomb friction. Each friction cone is
 linearised into m edges ``f = n + μ (cos θ t1 + sin θ t2)`` (normal component
-1), each edge gives the wrench ``[f; (p - c) × f / ρ]`` about the centre of
+1) around a tangent t1 taken from the grasp itself (:func:`contact_frames`), so
+that ε does not depend on the frame the contacts are written in. Each edge gives
+the wrench ``[f; (p - c) × f / ρ]`` about the centre of
 mass c, with ρ the largest distance from c to a vertex so that forces and
 torques share a unit (as GraspIt! does). The grasp wrench space is the convex
 hull of all edge wrenches (Qhull through scipy): the L1 space of Ferrari and
@@ -30,6 +32,8 @@ INTERIOR_TOLERANCE = 1e-9
 """The origin must be at least this far inside every facet (in wrench units)."""
 HULL_CHECK = 1e-10
 """How far outside a facet a wrench may lie (relative) for the unmerged hull to be kept."""
+FRAME_TOLERANCE = 1e-6
+"""A tangent counts when it exceeds this fraction of the grasp's size (:func:`contact_frames`)."""
 
 
 @dataclass(frozen=True)
@@ -55,6 +59,48 @@ class ClosureResult:
         }
 
 
+def contact_frames(
+    points: np.ndarray, normals: np.ndarray, center_of_mass: np.ndarray
+) -> np.ndarray:
+    """The (k, 3, 3) contact frames R_i = [t1 | t2 | n] (columns), made of the grasp's geometry.
+
+    n_i is the unit inward normal. t1 is the unit part across n_i of q − p_i for the
+    first q of p_{i+1}, p_{i+2}, ... (cyclic order), then the centre of mass c, whose
+    part exceeds ``FRAME_TOLERANCE`` × L, L = max_j |p_j − c|; when none does (all of
+    them within 1e-6 L of p_i's normal line), t1 = n × e, e the world axis least
+    aligned with n (the first of x, y, z on ties). t2 = n × t1. A force (f_t1, f_t2,
+    f_n) in the frame is R_i @ it in the object frame.
+
+    Why: a rotation, reflection or translation of the points, normals and c turns
+    every t1 with them and a uniform scaling keeps it, so the cone edges move with the
+    grasp and ε does not depend on the frame the mesh is written in. The next contact
+    comes first as it lies off the normal line in most grasps; an opposite-parallel
+    pair has its partner on it, hence the fallbacks. 1e-6 is far above rounding (a
+    pair on one line by construction is off it by ~1e-16 of its coordinates, 1e-12
+    after a plan file's 12 digits) and small enough that only a degenerate grasp
+    reaches the world axis: there ε <= 2e-6 √(1 + μ²) L/ρ (docs/polyhedron.md). The
+    frames depend on the contacts' order, not on a cyclic renumbering of them.
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    normals = np.asarray(normals, dtype=float).reshape(-1, 3)
+    normals = normals / np.linalg.norm(normals, axis=1, keepdims=True)
+    center = np.asarray(center_of_mass, dtype=float).reshape(3)
+    k = len(points)
+    following = (np.arange(k)[:, None] + np.arange(1, k)[None, :]) % k
+    targets = np.concatenate([points[following], np.broadcast_to(center, (k, 1, 3))], axis=1)
+    offsets = targets - points[:, None, :]
+    along = np.einsum("kcj,kj->kc", offsets, normals)
+    across = offsets - along[:, :, None] * normals[:, None, :]
+    size = float(np.linalg.norm(points - center, axis=1).max())
+    usable = np.linalg.norm(across, axis=2) > FRAME_TOLERANCE * size
+    t1 = across[np.arange(k), np.argmax(usable, axis=1)]
+    seeds = np.eye(3)[np.argmin(np.abs(normals), axis=1)]
+    t1 = np.where(usable.any(axis=1)[:, None], t1, np.cross(normals, seeds))
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    t2 = np.cross(normals, t1)
+    return np.stack([t1, t2, normals], axis=2)
+
+
 def contact_wrenches(
     points: np.ndarray,
     normals: np.ndarray,
@@ -63,14 +109,14 @@ def contact_wrenches(
     torque_scale: float,
     cone_edges: int = DEFAULT_CONE_EDGES,
 ) -> np.ndarray:
-    """The (k·m, 6) primitive wrenches of k contacts with inward normals."""
+    """The (k·m, 6) primitive wrenches of k contacts with inward normals.
+
+    Edge j of contact i is ``n + μ (cos θ_j t1 + sin θ_j t2)``, θ_j = 2πj/m, in the
+    frame [t1 | t2 | n] of :func:`contact_frames`.
+    """
     points = np.asarray(points, dtype=float).reshape(-1, 3)
-    normals = np.asarray(normals, dtype=float).reshape(-1, 3)
-    normals = normals / np.linalg.norm(normals, axis=1, keepdims=True)
-    seeds = np.eye(3)[np.argmin(np.abs(normals), axis=1)]
-    t1 = np.cross(normals, seeds)
-    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-    t2 = np.cross(normals, t1)
+    frames = contact_frames(points, normals, center_of_mass)
+    t1, t2, normals = frames[:, :, 0], frames[:, :, 1], frames[:, :, 2]
     angles = 2.0 * np.pi * np.arange(cone_edges) / cone_edges
     forces = (
         normals[:, None, :]

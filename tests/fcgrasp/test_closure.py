@@ -7,7 +7,14 @@ from hypothesis import strategies as st
 from lp_margin import closure_margin
 from scipy.spatial import ConvexHull, QhullError
 
-from fcgrasp.closure import check_force_closure, contact_wrenches, hull_equations
+from fcgrasp.closure import (
+    FRAME_TOLERANCE,
+    INTERIOR_TOLERANCE,
+    check_force_closure,
+    contact_frames,
+    contact_wrenches,
+    hull_equations,
+)
 from fcgrasp.errors import InputError
 
 COM = np.zeros(3)
@@ -130,3 +137,120 @@ def test_fast_hull_gives_the_merged_hulls_epsilon(raw_points, raw_normals, mu, d
     fast = hull_equations(wrenches)
     assert -fast[:, -1].min() == pytest.approx(-merged[:, -1].min(), abs=1e-12)
     assert (wrenches @ fast[:, :-1].T + fast[:, -1]).max() <= 1e-9
+
+
+def unit(vector) -> np.ndarray:
+    vector = np.asarray(vector, dtype=float)
+    return vector / np.linalg.norm(vector)
+
+
+def test_frames_take_t1_towards_the_next_contact_around_a_prism():
+    # Contacts at 90, 210 and 330 degrees around the z axis, normals pointing at it.
+    half = np.sqrt(3) / 2
+    outward = np.array([[0.0, 1.0, 0.0], [-half, -0.5, 0.0], [half, -0.5, 0.0]])
+    points, normals = 0.02 * outward, -outward
+    frames = contact_frames(points, normals, COM)
+    # Contact i's t1 is the part of p_{i+1} - p_i across n_i: for the first, p_2 - p_1 =
+    # 0.02 (-half, -1.5, 0) across -y is -x; the others are that turned by 120 degrees.
+    expected = np.array([[-1.0, 0.0, 0.0], [0.5, -half, 0.0], [0.5, half, 0.0]])
+    np.testing.assert_allclose(frames[:, :, 0], expected, atol=1e-15)
+    np.testing.assert_allclose(frames[:, :, 1], np.cross(normals, expected), atol=1e-15)
+    np.testing.assert_allclose(frames[:, :, 2], normals, atol=1e-15)
+
+
+def test_frames_of_an_opposite_pair_fall_back_to_the_following_contact():
+    # The cube's antipodal pair on the x axis and a thumb on the -y face.
+    points = [[-0.025, 0.0, 0.0], [0.025, 0.0, 0.0], [0.0, -0.025, 0.0]]
+    normals = [[1, 0, 0], [-1, 0, 0], [0, 1, 0]]
+    t1 = contact_frames(points, normals, COM)[:, :, 0]
+    # Contact 1: its partner (next) is on its normal line, so the thumb: (a, -a, 0) across x.
+    # Contact 2: the thumb is next, (-a, -a, 0) across x. Thumb: contact 1, (-a, a, 0) across y.
+    np.testing.assert_allclose(t1, [[0, -1, 0], [0, -1, 0], [-1, 0, 0]], atol=1e-15)
+
+
+def test_frames_fall_back_to_the_centre_of_mass_then_to_the_world_axis():
+    points = [[-0.025, 0.0, 0.0], [0.025, 0.0, 0.0]]
+    normals = [[1, 0, 0], [-1, 0, 0]]
+    # Both contacts on one normal line: t1 points across it towards the centre of mass.
+    t1 = contact_frames(points, normals, [0.0, 0.0, 0.01])[:, :, 0]
+    np.testing.assert_allclose(t1, [[0, 0, 1], [0, 0, 1]], atol=1e-15)
+    # The centre of mass on that line too: t1 = n × e, e = y (least aligned, first on ties).
+    t1 = contact_frames(points, normals, COM)[:, :, 0]
+    np.testing.assert_allclose(t1, [[0, 0, 1], [0, 0, -1]], atol=1e-15)
+
+
+def test_frames_count_a_tangent_only_above_the_tolerance_of_the_grasps_size():
+    # Contact 2 sits a fraction of FRAME_TOLERANCE x L off contact 1's normal line (L = 0.025,
+    # the largest distance from the centre of mass to a contact).
+    normals = [[1, 0, 0], [-1, 0, 0], [0, 1, 0]]
+    for fraction, expected in ((0.5, [0, -1, 0]), (2.0, [0, 0, 1])):
+        lift = fraction * FRAME_TOLERANCE * 0.025
+        points = [[-0.025, 0.0, 0.0], [0.025, 0.0, lift], [0.0, -0.025, 0.0]]
+        t1 = contact_frames(points, normals, COM)[0, :, 0]
+        np.testing.assert_allclose(t1, expected, atol=1e-12)
+
+
+def test_frames_prefer_the_next_contact_to_the_following_one():
+    points = [[0.0, 0.0, 0.0], [0.0, 0.01, 0.0], [0.01, 0.0, 0.0]]
+    normals = [[0, 0, 1]] * 3
+    t1 = contact_frames(points, normals, [0.0, 0.0, 0.01])[:, :, 0]
+    np.testing.assert_allclose(t1[0], [0, 1, 0], atol=1e-15)
+    np.testing.assert_allclose(t1[2], [-1, 0, 0], atol=1e-15)  # cyclic: 3's next is 1
+
+
+def rotation_from(quaternion, reflect: bool) -> np.ndarray:
+    """The rotation of a (non-zero) quaternion, composed with a reflection if asked."""
+    w, x, y, z = unit(quaternion)
+    rotation = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    return rotation @ np.diag([1.0, 1.0, -1.0]) if reflect else rotation
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.lists(st.floats(-1, 1), min_size=9, max_size=9),
+    st.lists(st.floats(-1, 1), min_size=9, max_size=9),
+    st.lists(st.floats(-1, 1), min_size=3, max_size=3),
+    st.sampled_from(["general", "pair", "thumb-opposite", "pair-and-thumb-behind", "on-one-line"]),
+    st.floats(0.1, 1.0),
+    st.integers(3, 8),
+    st.lists(st.floats(-1, 1), min_size=4, max_size=4),
+    st.booleans(),
+    st.lists(st.floats(-0.3, 0.3), min_size=3, max_size=3),
+    st.floats(0.01, 100.0),
+)
+def test_epsilon_and_verdict_do_not_depend_on_the_frame(
+    raw_points, raw_normals, raw_com, shape, mu, edges, quaternion, reflect, shift, scale
+):
+    """A rigid motion (with reflections) and a uniform scaling of a grasp keep ε and the flag."""
+    points = 0.03 * np.array(raw_points).reshape(3, 3)
+    normals = np.array(raw_normals).reshape(3, 3)
+    com = 0.01 * np.array(raw_com)
+    assume((np.linalg.norm(normals, axis=1) > 1e-3).all())
+    assume(np.linalg.norm(quaternion) > 1e-3)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    partner = 2 if shape == "thumb-opposite" else 1
+    if shape != "general":  # contact 1 and its partner face each other on one normal line
+        points[partner] = points[0] + 0.04 * normals[0]
+        normals[partner] = -normals[0]
+    if shape == "pair-and-thumb-behind":  # the thumb behind finger 1 on that line
+        points[2] = points[0] - 0.01 * normals[0]
+    if shape == "on-one-line":  # the thumb and the centre of mass too: the world-axis case
+        points[2] = points[0] + 0.02 * normals[0]
+        com = points[0] + 0.03 * normals[0]
+    rho = 1.5 * float(np.linalg.norm(points - com, axis=1).max())
+    rotation = rotation_from(quaternion, reflect)
+    moved = (points @ rotation.T + shift) * scale
+    before = check_force_closure(points, normals, mu, com, rho, edges)
+    after = check_force_closure(
+        moved, normals @ rotation.T, mu, (com @ rotation.T + shift) * scale, rho * scale, edges
+    )
+    assert after.epsilon == pytest.approx(before.epsilon, rel=1e-9, abs=1e-13)
+    # The verdict is ε against a fixed tolerance: rounding may only flip it right at the edge.
+    assume(abs(before.epsilon - INTERIOR_TOLERANCE) > 1e-12)
+    assert after.force_closure == before.force_closure
