@@ -34,21 +34,26 @@ Q_RESOLUTION = 9
 
 @dataclass(frozen=True, eq=False)
 class Grasp:
-    """A verified grasp: its face set, quality, contact points and closure verdict."""
+    """A verified grasp: its face set, quality, contact points and closure verdict.
+
+    ``points`` and ``normals`` (k, 3: the contacts and their faces' inward normals, in
+    finger order) are read-only copies, so that no caller can move a verified contact.
+    """
 
     face_set: FaceSet
     quality: Quality
     plane: GraspPlane
     construction: ContactConstruction
     closure: ClosureResult
+    points: np.ndarray = field(init=False, repr=False)
+    normals: np.ndarray = field(init=False, repr=False)
 
-    @property
-    def points(self) -> np.ndarray:
-        return self.construction.points
-
-    @property
-    def normals(self) -> np.ndarray:
-        return np.array([face.normal for face in self.face_set.faces])
+    def __post_init__(self) -> None:
+        normals = [face.normal for face in self.face_set.faces]
+        for name, value in (("points", self.construction.points), ("normals", normals)):
+            array = np.array(value, dtype=float)
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
 
 
 @dataclass(frozen=True, eq=False)

@@ -48,6 +48,22 @@ def test_grasps_use_different_sets_best_quality_first(shipped_plan):
     assert totals == sorted(totals, reverse=True)
 
 
+def test_grasp_points_and_normals_are_read_only(shipped_plan):
+    grasp = shipped_plan.grasps[0]
+    np.testing.assert_array_equal(grasp.points, grasp.construction.points)
+    np.testing.assert_array_equal(grasp.normals, [face.normal for face in grasp.face_set.faces])
+    for array in (grasp.points, grasp.normals):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0, 0] = 1.0
+    # A copy: changing the construction's array does not move the verified contacts.
+    before, original = grasp.points.copy(), grasp.construction.points[0, 0]
+    try:
+        grasp.construction.points[0, 0] = original + 1.0
+        np.testing.assert_array_equal(grasp.points, before)
+    finally:  # the plan is the module's fixture
+        grasp.construction.points[0, 0] = original
+
+
 def test_contacts_lie_on_their_faces_inside_the_security_margin(shipped_plan):
     for grasp in shipped_plan.grasps:
         for face, point in zip(grasp.face_set.faces, grasp.points, strict=True):
