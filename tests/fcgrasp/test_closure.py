@@ -223,11 +223,13 @@ def rotation_from(quaternion, reflect: bool) -> np.ndarray:
     st.booleans(),
     st.lists(st.floats(-0.3, 0.3), min_size=3, max_size=3),
     st.floats(0.01, 100.0),
+    st.integers(0, 2),
 )
 def test_epsilon_and_verdict_do_not_depend_on_the_frame(
-    raw_points, raw_normals, raw_com, shape, mu, edges, quaternion, reflect, shift, scale
+    raw_points, raw_normals, raw_com, shape, mu, edges, quaternion, reflect, shift, scale, roll
 ):
-    """A rigid motion (with reflections) and a uniform scaling of a grasp keep ε and the flag."""
+    """A rigid motion (with reflections), a uniform scaling and a cyclic renumbering of the
+    contacts keep ε and the flag."""
     points = 0.03 * np.array(raw_points).reshape(3, 3)
     normals = np.array(raw_normals).reshape(3, 3)
     com = 0.01 * np.array(raw_com)
@@ -247,8 +249,9 @@ def test_epsilon_and_verdict_do_not_depend_on_the_frame(
     rotation = rotation_from(quaternion, reflect)
     moved = (points @ rotation.T + shift) * scale
     before = check_force_closure(points, normals, mu, com, rho, edges)
+    moved, turned = np.roll(moved, roll, axis=0), np.roll(normals @ rotation.T, roll, axis=0)
     after = check_force_closure(
-        moved, normals @ rotation.T, mu, (com @ rotation.T + shift) * scale, rho * scale, edges
+        moved, turned, mu, (com @ rotation.T + shift) * scale, rho * scale, edges
     )
     assert after.epsilon == pytest.approx(before.epsilon, rel=1e-9, abs=1e-13)
     # The verdict is ε against a fixed tolerance: rounding may only flip it right at the edge.
