@@ -27,6 +27,11 @@ from executor.force_problem import ConstraintMatrices, ForceProblem, constraint_
 from fcgrasp.errors import InputError
 
 DEFAULT_DIRECTIONS = 64
+BACKOFF = 1e-6
+"""Relative: the capacity is reported this much below the LP's optimum. At the optimum the
+feasible forces are a single point (a vertex of the pyramids and limits), where OSQP and daqp
+can both fail; just below it they solve, so a load at the reported capacity is one that
+``fcgrasp forces`` answers."""
 
 
 def fibonacci_sphere(count: int) -> np.ndarray:
@@ -115,7 +120,8 @@ def resistible_magnitude(
 ) -> float:
     """The largest s >= 0 for which the grasp holds its load plus s · direction (a 6-vector).
 
-    0 when it cannot hold even the load alone; inf when no finite s breaks it.
+    0 when it cannot hold even the load alone; inf when no finite s breaks it. The LP's
+    optimum is reduced by :data:`BACKOFF` (relative), the margin the QP needs.
     """
     size = matrices.grasp.shape[1]
     a_ub, b_ub = _limit_rows(problem, matrices, f_max_column=False)
@@ -126,7 +132,7 @@ def resistible_magnitude(
     status, x = _linprog(cost, a_ub, b_ub, a_eq, -problem.load(), bounds)
     if status == 3:
         return float("inf")
-    return float(x[-1]) if status == 0 else 0.0
+    return float(x[-1]) * (1.0 - BACKOFF) if status == 0 else 0.0
 
 
 @dataclass(frozen=True, eq=False)

@@ -213,16 +213,10 @@ TETRAHEDRON = {  # fcgrasp plan scenarios/objects/tetrahedron.stl --mu 0.5, gras
 }  # fmt: skip
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="forces.py: with the contact frames of fcgrasp.closure.contact_frames, 2 of these 32 "
-    "loads (an exact vertex: 2 pyramid faces and 2 f_max rows active in a 3-D null space) "
-    "are solved by neither OSQP nor daqp, up to 1e-8 below the capacity (OSQP solves at 1e-7 "
-    "below); the LP says they are feasible, so the answer is 'failed' (exit 3)",
-)
 def test_every_load_at_the_reported_capacity_is_solved():
-    # At the capacity the feasible set is a single point: OSQP called 16 of 32 directions
-    # "primal infeasible" (or gave up), daqp solves them.
+    # At the LP's optimum the feasible set is a single point: OSQP called 18 of 32 directions
+    # "primal infeasible" (or gave up), and 2 of them (a vertex of 2 pyramid faces and 2 f_max
+    # rows) neither OSQP nor daqp solved; the capacity is reported BACKOFF below it.
     problem = ForceProblem(**TETRAHEDRON, mass=0.1, f_max=10.0)
     capacity = grasp_capacity(problem, 32)
     for direction, force in zip(capacity.directions, capacity.force, strict=True):
