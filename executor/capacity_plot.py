@@ -17,6 +17,8 @@ from fcgrasp.errors import InputError
 
 PICTURE_FORMATS = {".png": "png", ".jpg": "jpeg", ".jpeg": "jpeg", ".pdf": "pdf", ".svg": "svg"}
 """File suffix (any case) -> the matplotlib format written."""
+MESH_Z, MARKER_Z = 1, 3
+"""Drawing order in a panel (its depth sort is off): the weakest direction over the surface."""
 
 
 def picture_format(path: str | Path) -> str:
@@ -64,7 +66,9 @@ def plot_capacity(result: CapacityResult, path: str | Path, title: str | None = 
         (result.torque, "extra torque about the centre of mass", "N·m"),
     )
     for index, (values, label, unit) in enumerate(panels, start=1):
-        axes = figure.add_subplot(1, 2, index, projection="3d")
+        # matplotlib's depth sort puts every collection above every line and text, so the
+        # weakest direction vanished behind the surface: artists go by MESH_Z and MARKER_Z.
+        axes = figure.add_subplot(1, 2, index, projection="3d", computed_zorder=False)
         _surface(figure, axes, result.directions, np.asarray(values), triangles, unit)
         axes.set_title(f"{label} ({unit})\nmin {np.min(values):.3g} {unit}", fontsize=10)
     problem = result.problem
@@ -97,16 +101,21 @@ def _surface(figure, axes, directions, values, triangles, unit: str) -> None:
     points = directions * shown[:, None]
     norm = Normalize(vmin=0.0, vmax=top if top > 0 else 1.0)
     colours = cm.viridis(norm(shown[triangles].mean(axis=1)))
-    mesh = Poly3DCollection(points[triangles], facecolors=colours, edgecolors="k", linewidths=0.2)
+    mesh = Poly3DCollection(
+        points[triangles], facecolors=colours, edgecolors="k", linewidths=0.2, zorder=MESH_Z
+    )
     mesh.set_alpha(0.6)
     axes.add_collection3d(mesh)
     reach = max(top, 1e-9) * 1.05
     weakest = int(np.argmin(values))
     tip, out = points[weakest], directions[weakest] * reach
-    # The weakest direction pokes out of the surface: red from its point outwards.
-    axes.plot([tip[0], out[0]], [tip[1], out[1]], [tip[2], out[2]], color="red", linewidth=2)
-    axes.scatter(*tip, color="red", s=25)
-    axes.text(*out, " weakest", color="red", fontsize=8)
+    # Drawn over the surface, wherever the view puts it: dashed from the origin to the
+    # weakest point (inside the surface), solid from there outwards.
+    marker = {"color": "red", "zorder": MARKER_Z}
+    axes.plot([0, tip[0]], [0, tip[1]], [0, tip[2]], linestyle="--", linewidth=1.2, **marker)
+    axes.plot([tip[0], out[0]], [tip[1], out[1]], [tip[2], out[2]], linewidth=2, **marker)
+    axes.scatter(*tip, s=25, depthshade=False, **marker)
+    axes.text(*out, " weakest" + _far_side(axes, directions[weakest]), fontsize=8, **marker)
     for setter in (axes.set_xlim, axes.set_ylim, axes.set_zlim):
         setter(-reach, reach)
     axes.set_box_aspect((1, 1, 1))
@@ -115,3 +124,11 @@ def _surface(figure, axes, directions, values, triangles, unit: str) -> None:
     axes.set_zlabel("z")
     mappable = cm.ScalarMappable(norm=norm, cmap=cm.viridis)
     figure.colorbar(mappable, ax=axes, shrink=0.6, pad=0.1, label=unit)
+
+
+def _far_side(axes, direction: np.ndarray) -> str:
+    """The label's note when ``direction`` points away from the viewer: drawn over the
+    surface, the marker no longer shows its depth."""
+    elev, azim = np.radians(axes.elev), np.radians(axes.azim)
+    eye = np.array([np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)])
+    return " (far side)" if float(direction @ eye) < 0 else ""

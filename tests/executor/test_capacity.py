@@ -139,6 +139,29 @@ def test_plot_writes_a_png(tmp_path):
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
 
 
+def _red_pixels(path) -> tuple[int, int]:
+    """The red pixels of the left (force) and right (torque) halves of a capacity picture."""
+    from matplotlib.image import imread
+
+    rgb = imread(path)[..., :3]
+    red = (rgb[..., 0] > 0.8) & (rgb[..., 1] < 0.3) & (rgb[..., 2] < 0.3)
+    half = red.shape[1] // 2
+    return int(red[:, :half].sum()), int(red[:, half:].sum())
+
+
+def test_plot_shows_the_weakest_direction_in_both_panels(tmp_path):
+    # The grasp of docs/capacity_cube.png (5 cm cube, thumb on -y): its weakest torque points
+    # behind the surface, and matplotlib's depth sort drew every line and text below every
+    # surface, so the torque panel had no red at all.
+    a = 0.025
+    points = [[0, a, a], [a, 0, a], [0, -a, a]]
+    normals = [[0, -1, 0], [-1, 0, 0], [0, 1, 0]]
+    problem = ForceProblem(points, normals, 0.5, [0, 0, a], 0.1, f_max=10.0)
+    path = plot_capacity(grasp_capacity(problem, 12), tmp_path / "capacity.png")
+    force, torque = _red_pixels(path)
+    assert force > 100 and torque > 100
+
+
 def test_plot_refuses_a_grasp_that_drops_its_load(tmp_path):
     with pytest.raises(InputError):
         plot_capacity(grasp_capacity(cube_problem(f_max=1.0), 8), tmp_path / "x.png")
