@@ -277,6 +277,30 @@ def test_a_script_builds_the_clis_problem_from_the_plan(tmp_path, capsys):
         force_problem({"object": {}}, mass=0.2)
 
 
+def test_a_script_overrides_the_plans_mu_and_centre_of_mass(tmp_path):
+    # A sweep over mu: "TypeError: ForceProblem.__init__() got multiple values for argument 'mu'".
+    plan = json.loads(write_plan(tmp_path).read_text())
+    problem = force_problem(plan, mass=0.2, mu=0.8, center_of_mass=[0, 0, 0.01])
+    assert problem.mu == 0.8 and problem.center_of_mass.tolist() == [0, 0, 0.01]
+    assert force_problem(plan, mass=0.2, mu=None).mu == 0.5  # None: the plan's
+    with pytest.raises(InputError, match="mu must be a number, got 'x'"):
+        force_problem(plan, mass=0.2, mu="x")
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ({"points": [[0, 0, 0]] * 3}, "points come from the plan's grasp, not a setting"),
+        ({"fingers": (3, 2, 1)}, "problem.replace(fingers=...) changes them"),
+        ({"mus": 0.8}, "unknown setting(s) mus; the settings are mu, center_of_mass, mass"),
+    ],
+)
+def test_a_script_setting_that_is_no_setting_is_an_input_error(tmp_path, setting, message):
+    plan = json.loads(write_plan(tmp_path).read_text())
+    with pytest.raises(InputError, match=re.escape(message)):
+        force_problem(plan, mass=0.2, **setting)
+
+
 def test_text_table_lists_the_fingers(tmp_path, capsys):
     code = main(["forces", str(write_plan(tmp_path)), "--mass", "0.2", "--solver", "daqp"])
     out = capsys.readouterr().out
