@@ -21,7 +21,7 @@ class JsonFields:
 
     def error(self, key: str, expected: str, value) -> InputError:
         return InputError(
-            f"{self.source}: malformed value: {key} must be {expected}, got {_shown(value)}"
+            f"{self.source}: malformed value: {key} must be {expected}, got {shown(value)}"
         )
 
     def field(self, mapping, key: str, name: str | None = None):
@@ -64,10 +64,10 @@ class JsonFields:
             return
         schema = document.get("schema")
         if type(schema) is not int or schema != 1:  # not true, not 1.0
-            raise InputError(f"{self.source}: unsupported schema {_shown(schema)}, expected 1")
+            raise InputError(f"{self.source}: unsupported schema {shown(schema)}, expected 1")
 
 
-def _shown(value) -> str:
+def shown(value) -> str:
     """A JSON value for an error message, cut to 40 characters."""
     try:
         text = json.dumps(value)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from executor.json_fields import JsonFields
+from executor.json_fields import JsonFields, shown
 from fcgrasp.errors import InputError
 
 FINGERS = [1, 2, 3]
@@ -23,11 +23,63 @@ class PlannedContacts:
 
 
 def planned_grasps(document: dict, fields: JsonFields) -> list[dict]:
-    """The document's grasps in rank order: ``grasps``, else the one ``grasp`` (may be none)."""
+    """The document's grasps in rank order: ``grasps``, else the one ``grasp`` (may be none).
+
+    With both, ``grasp`` must be ``grasps[0]`` (:func:`check_first_grasp`).
+    """
     grasps = document.get("grasps")
     if grasps is None:
         grasps = [] if fields.field(document, "grasp") is None else [document["grasp"]]
-    return fields.objects(grasps, "grasps")
+    grasps = fields.objects(grasps, "grasps")
+    check_first_grasp(document, grasps, fields)
+    return grasps
+
+
+def check_first_grasp(document: dict, grasps: list[dict], fields: JsonFields) -> None:
+    """InputError when the plan's ``grasp`` is not its first of ``grasps``, as the schema has it.
+
+    Commands read ``grasps``: a plan edited in ``grasp`` alone (a contact moved off the
+    object) was checked with its untouched ``grasps[0]`` and passed. A plan without one of
+    the two keys has nothing to compare.
+    """
+    if "grasp" not in document or "grasps" not in document:
+        return
+    if not grasps and document["grasp"] is not None:
+        raise InputError(f"{fields.source}: 'grasps' is empty but 'grasp' is not null")
+    found = _difference(document["grasp"], grasps[0] if grasps else None, "")
+    if found is not None:
+        key, ours, first = found
+        raise InputError(
+            f"{fields.source}: 'grasp' must be the first of 'grasps' (edit both, or drop "
+            f"'grasp'): grasp{key} is {ours}, grasps[0]{key} is {first}"
+        )
+
+
+ABSENT = "absent"
+"""How :func:`_difference` shows a key that one side lacks."""
+
+
+def _difference(a, b, key: str) -> tuple[str, str, str] | None:
+    """The key (".contacts[0].point[0]", "" at the top) of the first JSON value where ``a``
+    and ``b`` differ, with both values shown; None when they are equal (1 and 1.0 are
+    equal, 1 and true are not, NaN equals NaN)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for name in [*a, *(name for name in b if name not in a)]:
+            if name not in a or name not in b:
+                return (f"{key}.{name}", *(shown(v[name]) if name in v else ABSENT for v in (a, b)))
+            found = _difference(a[name], b[name], f"{key}.{name}")
+            if found is not None:
+                return found
+        return None
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            found = _difference(x, y, f"{key}[{i}]")
+            if found is not None:
+                return found
+        return None
+    numbers = all(isinstance(v, int | float) and not isinstance(v, bool) for v in (a, b))
+    same = (numbers or type(a) is type(b)) and (a == b or (numbers and a != a and b != b))
+    return None if same else (key, shown(a), shown(b))
 
 
 def no_grasp_reason(document: dict) -> str:
