@@ -6,12 +6,16 @@ is an :class:`~fcgrasp.errors.InputError` naming the file and the key.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from executor.json_fields import JsonFields, shown
 from fcgrasp.errors import InputError
 
 FINGERS = [1, 2, 3]
+UNIT_TOLERANCE = 1e-3
+"""How far from 1 the length of a contact normal read from a file may be (it is then made
+unit); executor.reach.UNIT_TOLERANCE is the same rule for a plan's normals."""
 
 
 @dataclass(frozen=True)
@@ -98,6 +102,19 @@ def grasp_at(grasps: list[dict], index: int, fields: JsonFields) -> dict:
             f"{fields.source}: --grasp {index}: the plan has {len(grasps)} grasp(s){numbered}"
         )
     return grasps[index]
+
+
+def check_unit_normal(normal: list[float], where: str) -> None:
+    """InputError unless ``normal`` has length 1 within :data:`UNIT_TOLERANCE`.
+
+    A file's normal is meant to be unit (a JSON number has 17 digits): [0, -5, 0] was
+    normalised silently, and a zero or non-finite one has no direction.
+    """
+    length = math.hypot(*normal)
+    if not abs(length - 1.0) <= UNIT_TOLERANCE:
+        raise InputError(
+            f"{where} has length {length:.6g}; a unit vector (within {UNIT_TOLERANCE:g}) expected"
+        )
 
 
 def grasp_contacts(fields: JsonFields, grasp, key: str) -> PlannedContacts:

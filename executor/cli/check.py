@@ -1,7 +1,10 @@
 """``fcgrasp check GRASP.json``: ε and the force-closure flag of given contacts.
 
 Input: ``{"mu", "center_of_mass", "contacts": [{"point", "normal"}], "torque_scale"?}``
-with inward normals, metres. Without ``torque_scale`` ρ is the largest distance
+with inward unit normals (length 1 within 1e-3, as reach and forces read a plan's),
+metres. Any number of contacts: the closure test is not the hand's, so a
+four-finger grasp is tested as well (two contacts are never force-closure).
+Without ``torque_scale`` ρ is the largest distance
 from the centre of mass to a contact point. A plan (``fcgrasp plan --json``) is
 taken too: its grasp ``--grasp K`` (default 0) with the plan's μ, centre of mass
 and ρ, so the planner's verdict can be checked again from its file. Every
@@ -24,7 +27,13 @@ import numpy as np
 from executor.cli.common import check_plan_mesh, read_json
 from executor.cli.output import print_json
 from executor.json_fields import JsonFields
-from executor.plan_file import grasp_at, grasp_contacts, no_grasp_reason, planned_grasps
+from executor.plan_file import (
+    check_unit_normal,
+    grasp_at,
+    grasp_contacts,
+    no_grasp_reason,
+    planned_grasps,
+)
 from fcgrasp.errors import InputError
 
 
@@ -107,6 +116,8 @@ def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
     contacts = fields.objects(fields.field(document, "contacts"), "'contacts'")
     points = _rows(fields, contacts, "point")
     normals = _rows(fields, contacts, "normal")
+    for k, normal in enumerate(normals.tolist()):  # as reach and forces read a plan's
+        check_unit_normal(normal, f"{path}: contacts[{k}].normal")
     if document.get("torque_scale") is not None:
         rho = fields.number(document["torque_scale"], "'torque_scale'")
         return GraspToCheck(mu, com, points, normals, rho)

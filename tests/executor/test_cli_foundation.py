@@ -20,14 +20,15 @@ CUBE = OBJECTS / "cube.stl"
 
 # A 5 cm cube centred at the origin: an antipodal pair on x = +-0.025 and a thumb on y = -0.025,
 # all inward normals; with mu = 0.5 this is force-closure (tests/fcgrasp/test_closure.py).
+CONTACTS3 = [
+    {"point": [-0.025, 0, 0], "normal": [1, 0, 0]},
+    {"point": [0.025, 0, 0], "normal": [-1, 0, 0]},
+    {"point": [0, -0.025, 0], "normal": [0, 1, 0]},
+]
 CLOSING = {
     "mu": 0.5,
     "center_of_mass": [0, 0, 0],
-    "contacts": [
-        {"point": [-0.025, 0, 0], "normal": [1, 0, 0]},
-        {"point": [0.025, 0, 0], "normal": [-1, 0, 0]},
-        {"point": [0, -0.025, 0], "normal": [0, 1, 0]},
-    ],
+    "contacts": CONTACTS3,
 }
 
 
@@ -227,7 +228,23 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
                 "torque_scale": 0.05,
                 "contacts": [{"point": [0, 0, 0], "normal": [1e300, 1e300, 0]}],
             },
-            ["a contact normal is too long to normalise"],
+            ["contacts[0].normal has length 1.41421e+300; a unit vector (within 0.001)"],
+        ),
+        # [0, -5, 0] was normalised silently (exit 0), where reach and forces refuse it.
+        (
+            {
+                **CLOSING,
+                "contacts": [{**c, "normal": [5 * v for v in c["normal"]]} for c in CONTACTS3],
+            },
+            ["grasp.json: contacts[0].normal has length 5; a unit vector (within 0.001) expected"],
+        ),
+        (
+            {**CLOSING, "contacts": [*CONTACTS3[:2], {**CONTACTS3[2], "normal": [0, 1.002, 0]}]},
+            ["contacts[2].normal has length 1.002"],
+        ),
+        (
+            {**CLOSING, "contacts": [{**CONTACTS3[0], "normal": [0, 0, 0]}, *CONTACTS3[1:]]},
+            ["grasp.json: contacts[0].normal has length 0"],
         ),
         # rho is derived from the contacts: all at the centre of mass, or overflowing.
         (
@@ -243,6 +260,18 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
 def test_check_bad_input_exits_2_with_one_line(tmp_path, capsys, document, fragments):
     path = grasp_file(tmp_path, document)
     assert_one_line_error(*run(["check", path], capsys), *fragments)
+
+
+def test_check_takes_any_number_of_contacts(tmp_path, capsys):
+    # The closure test is not the hand's: a fourth finger opposite the third keeps the grasp
+    # force-closure with a larger epsilon, a normal within 1e-3 of unit is taken.
+    fourth = {"point": [0, 0.025, 0], "normal": [0, -1, 0]}
+    near_unit = {**CONTACTS3[2], "normal": [0, 1.0009, 0]}
+    three = json.loads(run(["check", grasp_file(tmp_path, CLOSING), "--json"], capsys)[1])
+    grasp = {**CLOSING, "contacts": [*CONTACTS3[:2], near_unit, fourth]}
+    code, out, _ = run(["check", grasp_file(tmp_path, grasp), "--json"], capsys)
+    four = json.loads(out)
+    assert code == 0 and four["force_closure"] and four["epsilon"] > three["epsilon"]
 
 
 @pytest.mark.parametrize(
