@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
 
 from executor.cli import main
 
@@ -83,6 +84,22 @@ def test_box_stage_files_have_the_cli_formats(box_run):
     assert reach["tried_swapped"] == [t["fingers_swapped"] for t in reach["tried"]]
     assert forces["status"] == "optimal" and len(forces["fingers"]) == 3
     assert plan["grasps"] and plan["mu"] == 0.5
+
+
+def test_a_mesh_defect_is_warned_of_once(tmp_path, capsys):
+    # Reach loads the mesh again: "fixed inconsistent triangle winding" was printed twice.
+    box = trimesh.creation.box(extents=[0.06, 0.04, 0.03])
+    box.apply_translation([0, 0, 0.015])
+    triangles = box.faces.copy()
+    triangles[[0, 3, 5]] = triangles[[0, 3, 5], ::-1]
+    mesh = tmp_path / "flipped.obj"
+    trimesh.Trimesh(box.vertices, triangles, process=False).export(mesh)
+    scenario = tmp_path / "flipped.toml"  # too heavy for f_max: it stops after reach
+    scenario.write_text(f'[object]\nmesh = "{mesh.as_posix()}"\nmass = 2.0\n[hand]\nf_max = 1.0\n')
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out")]) == 1
+    captured = capsys.readouterr()
+    assert "forces infeasible" in captured.out
+    assert captured.err == f"fcgrasp: warning: {mesh}: fixed inconsistent triangle winding\n"
 
 
 def test_too_heavy_scenario_is_infeasible_with_the_reason(tmp_path, capsys):
