@@ -52,7 +52,9 @@ def read_json(path: Path) -> dict:
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(f"{path}: cannot read ({error})") from None
     except json.JSONDecodeError as error:
-        raise InputError(f"{path}: not valid JSON ({error.msg} at line {error.lineno})") from None
+        # Python's msg reads on into ": line L column C" ("Unterminated string starting at")
+        where = f"line {error.lineno} column {error.colno}"
+        raise InputError(f"{path}: not valid JSON ({error.msg}: {where})") from None
     if not isinstance(document, dict):
         raise InputError(f"{path}: expected a JSON object")
     return document

@@ -190,7 +190,12 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
 @pytest.mark.parametrize(
     "document, fragments",
     [
-        ("{not json", ["grasp.json: not valid JSON (", "at line 1)"]),
+        ("{not json", ["grasp.json: not valid JSON (", ": line 1 column 2)"]),
+        # "Unterminated string starting at at line 1": Python's msg ends in "at".
+        (
+            '{"mu": 0.5, "contact',
+            ["grasp.json: not valid JSON (Unterminated string starting at: line 1 column 13)"],
+        ),
         ("[1, 2]", ["grasp.json: expected a JSON object"]),
         ({"mu": 0.5, "contacts": [CONTACT]}, ["missing key 'center_of_mass'"]),
         ({"mu": 0.5, "center_of_mass": [0, 0, 0]}, ["missing key 'contacts'"]),
