@@ -45,10 +45,15 @@ class JsonFields:
         return value
 
     def vector(self, value, length: int, key: str) -> list[float]:
-        """A JSON list of ``length`` numbers as floats."""
+        """A JSON list of ``length`` numbers as floats; an error names the component
+        ("normal must be a number, got true" did not say which)."""
         if not isinstance(value, list) or len(value) != length:
             raise self.error(key, f"a list of {length} numbers", value)
-        return [self.number(item, key) for item in value]
+        for i, item in enumerate(value):
+            if isinstance(item, bool) or not isinstance(item, int | float):
+                leaf = key.strip("'").rsplit(".", 1)[-1]  # contacts[0].normal -> normal
+                raise InputError(f"{self.error(key, 'a number', item)} at {leaf}[{i}]")
+        return [float(item) for item in value]
 
     def objects(self, value, key: str) -> list[dict]:
         """A JSON list of objects."""

@@ -222,6 +222,15 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
             {**CLOSING, "contacts": [{"point": ["0", 0, 0], "normal": [1, 0, 0]}]},
             ["contacts[0].point must be a number"],
         ),
+        # The component is named: "normal must be a number, got true" did not say which.
+        (
+            {**CLOSING, "contacts": [{**CONTACTS3[0], "normal": [1, True, 0]}, *CONTACTS3[1:]]},
+            ["malformed value: contacts[0].normal must be a number, got true at normal[1]"],
+        ),
+        (
+            {**CLOSING, "center_of_mass": [0, 0, "0"]},
+            ["'center_of_mass' must be a number, got \"0\" at center_of_mass[2]"],
+        ),
         ({**CLOSING, "contacts": {"point": [0, 0, 0]}}, ["'contacts' must be a list of objects"]),
         ({**CLOSING, "schema": 2}, ["grasp.json: unsupported schema 2, expected 1"]),
         # Beyond 1000 the cones are half-spaces; at 1e100 Qhull answered "not force-closure".

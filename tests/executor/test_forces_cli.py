@@ -426,7 +426,7 @@ def test_a_plan_whose_mesh_is_missing_is_exit_2_as_in_reach(tmp_path, capsys, gr
         ({"finger": 1.7}, "grasps[0].contacts[1].finger must be an integer, got 1.7"),
         ({"finger": "2"}, 'grasps[0].contacts[1].finger must be an integer, got "2"'),
         ({"finger": True}, "grasps[0].contacts[1].finger must be an integer, got true"),
-        ({"point": ["-0.05", 0, 0]}, 'grasps[0].contacts[1].point must be a number, got "-0.05"'),
+        ({"point": [0, 0, "0"]}, 'contacts[1].point must be a number, got "0" at point[2]'),
         ({"point": [[0, 0, 0]]}, "grasps[0].contacts[1].point must be a list of 3 numbers"),
         ({"normal": [1e300, 1e300, 0]}, "a contact normal is too long to normalise"),
     ],
