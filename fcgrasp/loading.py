@@ -47,14 +47,14 @@ def load_polyhedron(
     if not isinstance(path, (str, Path)):
         raise InputError(f"the mesh path must be a string or a Path, got {path!r}")
     path = Path(path)
+    if path.is_dir():  # first: a directory "meshes" had an "unknown mesh format '(none)'"
+        raise MeshError(f"{path}: is a directory, not a mesh file")
     file_type = path.suffix.lower().lstrip(".")
     if file_type not in FORMATS:
         raise MeshError(
             f"{path}: unknown mesh format {path.suffix or '(none)'!r}; "
             f"expected one of {', '.join('.' + f for f in FORMATS)}"
         )
-    if path.is_dir():
-        raise MeshError(f"{path}: is a directory, not a mesh file")
     if not path.is_file():
         raise MeshError(f"{path}: no such file")
     if path.stat().st_size == 0:

@@ -99,10 +99,12 @@ def test_missing_file(tmp_path):
         load_polyhedron(tmp_path / "absent.stl")
 
 
-def test_directory_is_not_a_file(tmp_path):
-    (tmp_path / "folder.obj").mkdir()
-    with pytest.raises(MeshError, match=r"folder\.obj: is a directory, not a mesh file"):
-        load_polyhedron(tmp_path / "folder.obj")
+@pytest.mark.parametrize("name", ["folder.obj", "meshes", "notes.txt"])
+def test_directory_is_not_a_file(tmp_path, name):
+    # Whatever its suffix: "meshes" had an "unknown mesh format '(none)'".
+    (tmp_path / name).mkdir()
+    with pytest.raises(MeshError, match=re.escape(f"{name}: is a directory, not a mesh file")):
+        load_polyhedron(tmp_path / name)
 
 
 def test_empty_file(tmp_path):
