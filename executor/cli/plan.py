@@ -32,7 +32,13 @@ def add_parser(subparsers) -> None:
         help="distance (m) kept between a contact and its face's border (default 0.005)",
     )
     parser.add_argument("--cone-edges", type=int, default=8, help="friction cone edges m")
-    parser.add_argument("--figures", type=Path, default=None, metavar="DIR", help="write PNGs")
+    parser.add_argument(
+        "--figures",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="write PNGs into DIR (created with its parents)",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON (schema 1)")
     parser.set_defaults(run=run)
 
