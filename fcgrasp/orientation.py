@@ -36,6 +36,7 @@ import numpy as np
 
 from fcgrasp.errors import InputError
 from fcgrasp.polyhedron import Face
+from fcgrasp.tolerances import TIE
 
 NON_PARALLEL, DOUBLE_OPPOSITE_PARALLEL, SIMPLE_OPPOSITE_PARALLEL = 0, 1, 2
 TYPE_NAMES = ("non-parallel", "double-opposite-parallel", "simple-opposite-parallel")
@@ -132,7 +133,7 @@ def select_by_orientation(
     """
     normals = np.array([f.normal for f in faces], dtype=float).reshape(-1, 3)
     areas = np.array([f.area for f in faces], dtype=float)
-    areas = np.round(areas / max(areas.max(initial=0.0), 1e-300), 9)  # ties survive float noise
+    areas = areas / max(areas.max(initial=0.0), 1e-300)  # compared to TIE of the largest
     if in_front is None:
         in_front = np.ones((len(faces), len(faces)), dtype=bool)
     gram = normals @ normals.T
@@ -177,24 +178,16 @@ def _classify(columns, gram, areas, mu, in_front):
     sin_phi, collinear = sin_phi[keep], collinear[keep]
 
     # Thumb: the member not in the closest pair (largest dot); ties -> larger area, lower id.
-    d_ij, d_ik, d_jk = (np.round(g, 12) for g in (g_ij, g_ik, g_jk))
-    a_i, a_j, a_k = areas[i], areas[j], areas[k]
-    thumb_is_i = (d_jk > d_ik) & (d_jk > d_ij)
-    thumb_is_j = (d_ik > d_ij) & (d_ik > d_jk)
-    thumb_is_k = (d_ij > d_ik) & (d_ij > d_jk)
-    tied = ~(thumb_is_i | thumb_is_j | thumb_is_k)
-    best_dot = np.maximum(np.maximum(d_ij, d_ik), d_jk)
-    score_i = np.where(d_jk == best_dot, a_i, -1.0)
-    score_j = np.where(d_ik == best_dot, a_j, -1.0)
-    score_k = np.where(d_ij == best_dot, a_k, -1.0)
-    thumb_is_i |= tied & (score_i >= score_j) & (score_i >= score_k)
-    thumb_is_j |= tied & ~thumb_is_i & (score_j >= score_k)
-    thumb_is_k |= tied & ~thumb_is_i & ~thumb_is_j
-    thumb = np.where(thumb_is_i, i, np.where(thumb_is_j, j, k))
-    a = np.where(thumb_is_i, j, i)
-    b = np.where(thumb_is_k, j, k)
-    # Finger 1: the finger more opposed to the thumb; ties -> lower id.
-    a_first = np.round(gram[a, thumb], 12) <= np.round(gram[b, thumb], 12)
+    # A dot or an area within TIE of the largest is tied with it.
+    left_out = np.stack([g_jk, g_ik, g_ij])  # the pair's dot when i, j or k is the thumb
+    closest = left_out >= left_out.max(axis=0) - TIE
+    score = np.where(closest, np.stack([areas[i], areas[j], areas[k]]), -np.inf)
+    choice = np.argmax(score >= score.max(axis=0) - TIE, axis=0)  # the first: i < j < k
+    thumb = np.choose(choice, (i, j, k))
+    a = np.where(choice == 0, j, i)
+    b = np.where(choice == 2, j, k)
+    # Finger 1: the finger more opposed to the thumb (smaller dot); ties -> lower id (a < b).
+    a_first = gram[a, thumb] <= gram[b, thumb] + TIE
     finger1, finger2 = np.where(a_first, a, b), np.where(a_first, b, a)
 
     cos_alpha = np.cos(alpha) + 1e-12

@@ -4,6 +4,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+TIE = 1e-5
+"""Two dot products of unit normals, or two face areas relative to the largest, closer than
+this are tied in the thumb and finger rules (fcgrasp.orientation), so float noise does not
+pick the thumb.
+
+An STL stores float32 vertices (6e-8 relative a coordinate): the shipped box as STL,
+turned 37° about z and moved 0.36 m (3.6 times its size) from the origin, has dots 2e-7
+off 0 and areas 8e-8 apart that are equal, and it planned the mirrored grasp; the noise
+grows with a mesh's distance from its origin over its size, so 1e-6 would leave a factor
+5, 1e-5 leaves 50. Near 0 (faces at right angles) a dot of 1e-5 is 1e-5 rad, 17 times below
+the default coplanarity tolerance (0.01°); near ±1 a dot moves with the angle squared,
+and pairs within 0.26° of each other's angle tie: the larger face then takes the thumb,
+as for an exact tie."""
+
 
 @dataclass(frozen=True)
 class Tolerances:

@@ -454,10 +454,11 @@ def test_check_of_a_plan_with_a_contact_off_its_mesh_is_exit_2(tmp_path, capsys)
 
 
 def test_check_of_a_plan_without_a_grasp_is_a_negative_answer(tmp_path, capsys):
-    # A regular tetrahedron at mu = 4 has no grasp (tests/fcgrasp/test_planner.py). check said
-    # "--grasp 0: the plan has 0 grasp(s)" with exit 2, where reach and forces exit 1.
+    # A regular tetrahedron at mu = 0.3 has no grasp: its sides' phi is 19.5 deg, above
+    # atan 0.3 (at mu = 4 it had none by float noise). check said "--grasp 0: the plan has
+    # 0 grasp(s)" with exit 2, where reach and forces exit 1.
     tetrahedron = OBJECTS / "tetrahedron.stl"
-    assert main(["plan", str(tetrahedron), "--mu", "4", "--json"]) == 1
+    assert main(["plan", str(tetrahedron), "--mu", "0.3", "--json"]) == 1
     plan_path = tmp_path / "plan.json"
     plan_path.write_text(capsys.readouterr().out)
     reason = json.loads(plan_path.read_text())["reason"]

@@ -195,11 +195,15 @@ def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
 
 def test_plan_without_a_grasp_gives_the_plans_reason_as_check_does(tmp_path, capsys):
     # forces said "infeasible: the plan has no grasp", check "no grasp: ... (<its reason>)".
-    assert main(["plan", str(OBJECTS / "tetrahedron.stl"), "--mu", "4", "--json"]) == 1
+    # The regular tetrahedron at mu = 0.3: no set passes the orientation test (sin phi = 1/3).
+    assert main(["plan", str(OBJECTS / "tetrahedron.stl"), "--mu", "0.3", "--json"]) == 1
     path = tmp_path / "plan.json"
     path.write_text(capsys.readouterr().out)
     expected = f"the plan has no grasp ({json.loads(path.read_text())['reason']})"
-    assert expected.startswith("the plan has no grasp (no accepted set has a grasp plane")
+    assert (
+        expected
+        == "the plan has no grasp (no set of faces allows a force-closure grasp with mu = 0.3)"
+    )
     assert main(["forces", str(path), "--mass", "0.1"]) == 1
     assert capsys.readouterr().out == f"no grasp: {expected}\n"
     code, document = run_json(capsys, path, "--mass", 0.1)

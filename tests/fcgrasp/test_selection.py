@@ -33,6 +33,25 @@ def table(sets):
     return {s.ids: (s.kind, s.stage) for s in sets}
 
 
+def float32_box(turn_deg: float, shift) -> object:
+    """The shipped box turned about z and moved, its vertices rounded to float32 (an STL)."""
+    box = trimesh.load(CUBE.parent / "box.obj", force="mesh", process=False)
+    turn = trimesh.transformations.rotation_matrix(np.radians(turn_deg), [0, 0, 1])
+    box.apply_transform(trimesh.transformations.translation_matrix([*shift, 0]) @ turn)
+    return polyhedron_from_arrays(box.vertices.astype(np.float32), box.faces, "box.stl")
+
+
+def test_float32_noise_does_not_pick_the_thumb():
+    # The box's sets {+x, -x, +y}: two pairs at 90 deg tie for the closest, their thumbs'
+    # faces are equal: the lower id is the thumb. Turned 37 deg and stored as float32 the
+    # dots were 2e-7 apart and the areas 8e-8: the thumb went to the other face.
+    original = float32_box(0.0, (0.0, 0.0))
+    turned = float32_box(37.0, (0.3, -0.2))
+    ids = [s.ids for s in select_face_sets(original, 0.5)]
+    assert [s.ids for s in select_face_sets(turned, 0.5)] == ids
+    assert [thumb for *_, thumb in ids] == [0, 0, 0, 1, 1, 1]
+
+
 def test_cube_has_the_six_simple_opposite_parallel_sets():
     # Faces: 0 (+y inward, at y = -a), 1 (-x), 2 (-y), 3 (+x), 4 bottom (support), 5 top (-z).
     # mu = 0.3 (alpha = 16.7 deg). Opposite pairs: (0, 2) and (1, 3). Triples with no opposite
