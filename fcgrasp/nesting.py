@@ -14,7 +14,7 @@ from __future__ import annotations
 from fcgrasp import convex, planar
 from fcgrasp.frames import PlaneFrame, project_face, project_pieces, thumb_plane
 from fcgrasp.polyhedron import Face
-from fcgrasp.tolerances import Tolerances
+from fcgrasp.tolerances import TIE, Tolerances
 
 
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
@@ -51,13 +51,16 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) ->
     """Is one projected face inside another? By areas of the convex pieces' overlaps.
 
     ``inner`` lies in ``outer`` when the overlap leaves at most ``tol.area`` of
-    it outside (the pieces of each face are disjoint). A projection without
-    area (a face seen edge-on) is a segment; shapely decides its containment.
+    it outside (the pieces of each face are disjoint). A face seen edge-on (its
+    projection keeps at most :data:`~fcgrasp.tolerances.TIE` of its area: float
+    noise leaves a sliver) is a segment; shapely decides its containment, and one
+    along the border of the other projection (within ``tol.tie``) is not inside.
     """
     area = sum(convex.area(piece) for piece in inner)
-    if area <= tol.area:
+    if area <= max(tol.area, TIE * faces[indices[0]].area):
         segment, region = (project_face(faces[i], frame, tol.area) for i in indices)
-        return planar.region_inside(segment, region, tol.area)
+        along_border = segment.difference(region.boundary.buffer(tol.tie)).is_empty
+        return planar.region_inside(segment, region, tol.area) and not along_border
     overlap = sum(
         convex.area(convex.intersect(piece, other))
         for piece in inner

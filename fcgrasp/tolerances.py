@@ -24,14 +24,18 @@ class Tolerances:
     """Lengths and areas below which a region counts as empty, and the clipping radius.
 
     All relative to the object's size (its largest bounding-box extent, metres):
-    1e-7 of it for lengths, 1e-10 of its square for areas, and 20 times it for
-    the square that stands in for the paper's infinite strips and lines.
+    1e-7 of it for lengths, 1e-10 of its square for areas, 20 times it for the
+    square that stands in for the paper's infinite strips and lines, and
+    :data:`TIE` of it for ties.
     """
 
     length: float
     area: float
     radius: float
+    tie: float
+    """Lengths closer than this are tied where float noise must not decide (:data:`TIE` of
+    the size)."""
 
     @classmethod
     def for_size(cls, size: float) -> Tolerances:
-        return cls(length=1e-7 * size, area=1e-10 * size * size, radius=20.0 * size)
+        return cls(length=1e-7 * size, area=1e-10 * size * size, radius=20.0 * size, tie=TIE * size)

@@ -52,6 +52,17 @@ def test_float32_noise_does_not_pick_the_thumb():
     assert [thumb for *_, thumb in ids] == [0, 0, 0, 1, 1, 1]
 
 
+def test_float32_noise_does_not_nest_an_edge_on_face():
+    # Set (2, 1, 0): finger 2's face (+x) is seen edge-on from the thumb's, a segment on the
+    # border of finger 1's projection: not inside. In float32, turned, it was a sliver
+    # 1.2e-8 m wide inside that border, and the set was rejected "A^s_2 inside A^s_1".
+    original = float32_box(0.0, (0.0, 0.0))
+    turned = float32_box(37.0, (0.3, -0.2))
+    stages = table(select_face_sets(original, 0.5))
+    assert {stage for _, stage in stages.values()} == {"accepted"}
+    assert table(select_face_sets(turned, 0.5)) == stages
+
+
 def test_cube_has_the_six_simple_opposite_parallel_sets():
     # Faces: 0 (+y inward, at y = -a), 1 (-x), 2 (-y), 3 (+x), 4 bottom (support), 5 top (-z).
     # mu = 0.3 (alpha = 16.7 deg). Opposite pairs: (0, 2) and (1, 3). Triples with no opposite
