@@ -20,14 +20,15 @@ CUBE = OBJECTS / "cube.stl"
 
 # A 5 cm cube centred at the origin: an antipodal pair on x = +-0.025 and a thumb on y = -0.025,
 # all inward normals; with mu = 0.5 this is force-closure (tests/fcgrasp/test_closure.py).
+CONTACTS3 = [
+    {"point": [-0.025, 0, 0], "normal": [1, 0, 0]},
+    {"point": [0.025, 0, 0], "normal": [-1, 0, 0]},
+    {"point": [0, -0.025, 0], "normal": [0, 1, 0]},
+]
 CLOSING = {
     "mu": 0.5,
     "center_of_mass": [0, 0, 0],
-    "contacts": [
-        {"point": [-0.025, 0, 0], "normal": [1, 0, 0]},
-        {"point": [0.025, 0, 0], "normal": [-1, 0, 0]},
-        {"point": [0, -0.025, 0], "normal": [0, 1, 0]},
-    ],
+    "contacts": CONTACTS3,
 }
 
 
@@ -189,7 +190,12 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
 @pytest.mark.parametrize(
     "document, fragments",
     [
-        ("{not json", ["grasp.json: not valid JSON (", "at line 1)"]),
+        ("{not json", ["grasp.json: not valid JSON (", ": line 1 column 2)"]),
+        # "Unterminated string starting at at line 1": Python's msg ends in "at".
+        (
+            '{"mu": 0.5, "contact',
+            ["grasp.json: not valid JSON (Unterminated string starting at: line 1 column 13)"],
+        ),
         ("[1, 2]", ["grasp.json: expected a JSON object"]),
         ({"mu": 0.5, "contacts": [CONTACT]}, ["missing key 'center_of_mass'"]),
         ({"mu": 0.5, "center_of_mass": [0, 0, 0]}, ["missing key 'contacts'"]),
@@ -216,6 +222,15 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
             {**CLOSING, "contacts": [{"point": ["0", 0, 0], "normal": [1, 0, 0]}]},
             ["contacts[0].point must be a number"],
         ),
+        # The component is named: "normal must be a number, got true" did not say which.
+        (
+            {**CLOSING, "contacts": [{**CONTACTS3[0], "normal": [1, True, 0]}, *CONTACTS3[1:]]},
+            ["malformed value: contacts[0].normal must be a number, got true at normal[1]"],
+        ),
+        (
+            {**CLOSING, "center_of_mass": [0, 0, "0"]},
+            ["'center_of_mass' must be a number, got \"0\" at center_of_mass[2]"],
+        ),
         ({**CLOSING, "contacts": {"point": [0, 0, 0]}}, ["'contacts' must be a list of objects"]),
         ({**CLOSING, "schema": 2}, ["grasp.json: unsupported schema 2, expected 1"]),
         # Beyond 1000 the cones are half-spaces; at 1e100 Qhull answered "not force-closure".
@@ -227,7 +242,23 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
                 "torque_scale": 0.05,
                 "contacts": [{"point": [0, 0, 0], "normal": [1e300, 1e300, 0]}],
             },
-            ["a contact normal is too long to normalise"],
+            ["contacts[0].normal has length 1.41421e+300; a unit vector (within 0.001)"],
+        ),
+        # [0, -5, 0] was normalised silently (exit 0), where reach and forces refuse it.
+        (
+            {
+                **CLOSING,
+                "contacts": [{**c, "normal": [5 * v for v in c["normal"]]} for c in CONTACTS3],
+            },
+            ["grasp.json: contacts[0].normal has length 5; a unit vector (within 0.001) expected"],
+        ),
+        (
+            {**CLOSING, "contacts": [*CONTACTS3[:2], {**CONTACTS3[2], "normal": [0, 1.002, 0]}]},
+            ["contacts[2].normal has length 1.002"],
+        ),
+        (
+            {**CLOSING, "contacts": [{**CONTACTS3[0], "normal": [0, 0, 0]}, *CONTACTS3[1:]]},
+            ["grasp.json: contacts[0].normal has length 0"],
         ),
         # rho is derived from the contacts: all at the centre of mass, or overflowing.
         (
@@ -243,6 +274,18 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
 def test_check_bad_input_exits_2_with_one_line(tmp_path, capsys, document, fragments):
     path = grasp_file(tmp_path, document)
     assert_one_line_error(*run(["check", path], capsys), *fragments)
+
+
+def test_check_takes_any_number_of_contacts(tmp_path, capsys):
+    # The closure test is not the hand's: a fourth finger opposite the third keeps the grasp
+    # force-closure with a larger epsilon, a normal within 1e-3 of unit is taken.
+    fourth = {"point": [0, 0.025, 0], "normal": [0, -1, 0]}
+    near_unit = {**CONTACTS3[2], "normal": [0, 1.0009, 0]}
+    three = json.loads(run(["check", grasp_file(tmp_path, CLOSING), "--json"], capsys)[1])
+    grasp = {**CLOSING, "contacts": [*CONTACTS3[:2], near_unit, fourth]}
+    code, out, _ = run(["check", grasp_file(tmp_path, grasp), "--json"], capsys)
+    four = json.loads(out)
+    assert code == 0 and four["force_closure"] and four["epsilon"] > three["epsilon"]
 
 
 @pytest.mark.parametrize(
@@ -411,10 +454,11 @@ def test_check_of_a_plan_with_a_contact_off_its_mesh_is_exit_2(tmp_path, capsys)
 
 
 def test_check_of_a_plan_without_a_grasp_is_a_negative_answer(tmp_path, capsys):
-    # A regular tetrahedron at mu = 4 has no grasp (tests/fcgrasp/test_planner.py). check said
-    # "--grasp 0: the plan has 0 grasp(s)" with exit 2, where reach and forces exit 1.
+    # A regular tetrahedron at mu = 0.3 has no grasp: its sides' phi is 19.5 deg, above
+    # atan 0.3 (at mu = 4 it had none by float noise). check said "--grasp 0: the plan has
+    # 0 grasp(s)" with exit 2, where reach and forces exit 1.
     tetrahedron = OBJECTS / "tetrahedron.stl"
-    assert main(["plan", str(tetrahedron), "--mu", "4", "--json"]) == 1
+    assert main(["plan", str(tetrahedron), "--mu", "0.3", "--json"]) == 1
     plan_path = tmp_path / "plan.json"
     plan_path.write_text(capsys.readouterr().out)
     reason = json.loads(plan_path.read_text())["reason"]

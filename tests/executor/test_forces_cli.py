@@ -195,11 +195,15 @@ def test_plan_without_a_grasp_exits_1(tmp_path, capsys):
 
 def test_plan_without_a_grasp_gives_the_plans_reason_as_check_does(tmp_path, capsys):
     # forces said "infeasible: the plan has no grasp", check "no grasp: ... (<its reason>)".
-    assert main(["plan", str(OBJECTS / "tetrahedron.stl"), "--mu", "4", "--json"]) == 1
+    # The regular tetrahedron at mu = 0.3: no set passes the orientation test (sin phi = 1/3).
+    assert main(["plan", str(OBJECTS / "tetrahedron.stl"), "--mu", "0.3", "--json"]) == 1
     path = tmp_path / "plan.json"
     path.write_text(capsys.readouterr().out)
     expected = f"the plan has no grasp ({json.loads(path.read_text())['reason']})"
-    assert expected.startswith("the plan has no grasp (no accepted set has a grasp plane")
+    assert (
+        expected
+        == "the plan has no grasp (no set of faces allows a force-closure grasp with mu = 0.3)"
+    )
     assert main(["forces", str(path), "--mass", "0.1"]) == 1
     assert capsys.readouterr().out == f"no grasp: {expected}\n"
     code, document = run_json(capsys, path, "--mass", 0.1)
@@ -275,6 +279,30 @@ def test_a_script_builds_the_clis_problem_from_the_plan(tmp_path, capsys):
     assert force_problem(json.loads(write_plan(tmp_path, grasp=None).read_text()), mass=1) is None
     with pytest.raises(InputError, match="plan: missing key 'mu'"):
         force_problem({"object": {}}, mass=0.2)
+
+
+def test_a_script_overrides_the_plans_mu_and_centre_of_mass(tmp_path):
+    # A sweep over mu: "TypeError: ForceProblem.__init__() got multiple values for argument 'mu'".
+    plan = json.loads(write_plan(tmp_path).read_text())
+    problem = force_problem(plan, mass=0.2, mu=0.8, center_of_mass=[0, 0, 0.01])
+    assert problem.mu == 0.8 and problem.center_of_mass.tolist() == [0, 0, 0.01]
+    assert force_problem(plan, mass=0.2, mu=None).mu == 0.5  # None: the plan's
+    with pytest.raises(InputError, match="mu must be a number, got 'x'"):
+        force_problem(plan, mass=0.2, mu="x")
+
+
+@pytest.mark.parametrize(
+    ("setting", "message"),
+    [
+        ({"points": [[0, 0, 0]] * 3}, "points come from the plan's grasp, not a setting"),
+        ({"fingers": (3, 2, 1)}, "problem.replace(fingers=...) changes them"),
+        ({"mus": 0.8}, "unknown setting(s) mus; the settings are mu, center_of_mass, mass"),
+    ],
+)
+def test_a_script_setting_that_is_no_setting_is_an_input_error(tmp_path, setting, message):
+    plan = json.loads(write_plan(tmp_path).read_text())
+    with pytest.raises(InputError, match=re.escape(message)):
+        force_problem(plan, mass=0.2, **setting)
 
 
 def test_text_table_lists_the_fingers(tmp_path, capsys):
@@ -402,7 +430,7 @@ def test_a_plan_whose_mesh_is_missing_is_exit_2_as_in_reach(tmp_path, capsys, gr
         ({"finger": 1.7}, "grasps[0].contacts[1].finger must be an integer, got 1.7"),
         ({"finger": "2"}, 'grasps[0].contacts[1].finger must be an integer, got "2"'),
         ({"finger": True}, "grasps[0].contacts[1].finger must be an integer, got true"),
-        ({"point": ["-0.05", 0, 0]}, 'grasps[0].contacts[1].point must be a number, got "-0.05"'),
+        ({"point": [0, 0, "0"]}, 'contacts[1].point must be a number, got "0" at point[2]'),
         ({"point": [[0, 0, 0]]}, "grasps[0].contacts[1].point must be a list of 3 numbers"),
         ({"normal": [1e300, 1e300, 0]}, "a contact normal is too long to normalise"),
     ],
