@@ -23,13 +23,10 @@ from fcgrasp.limits import check_cone_edges, check_mu, real_number
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.quality import Quality, measure, quality_from_measures
 from fcgrasp.selection import FaceSet, object_size, select_face_sets
-from fcgrasp.tolerances import Tolerances
+from fcgrasp.tolerances import TIE, Tolerances
 
 DEFAULT_SECURITY_DISTANCE = 0.005
 """Metres kept between a contact and its face's border (half a fingertip radius)."""
-
-Q_RESOLUTION = 9
-"""Decimal places of Q that rank the sets (Q lies in [0, 1])."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,8 +149,10 @@ def rank(
 ) -> list[RankedSet]:
     """§3.3 for the accepted sets, best Q first (ties by face ids); unbuildable sets last.
 
-    Q is compared to 1e-9 (:data:`Q_RESOLUTION`), so that sets of equal quality by
-    symmetry (a cube's faces) are ordered by their ids, not by rounding noise.
+    Sets whose Q lies within :data:`~fcgrasp.tolerances.TIE` of a better set's are tied
+    and ordered by their ids (:func:`_order_ties`), so that sets of equal quality by symmetry
+    (a cube's faces, or a box read from float32 STL and turned, whose mirrored sets' Q differ
+    by 3e-7) are ordered by their ids, not by rounding noise.
     """
     ranked = []
     for face_set in face_sets:
@@ -167,14 +166,23 @@ def rank(
             continue
         quality = quality_from_measures(measure(face_set, plane, polyhedron, tol), face_set.kind)
         ranked.append(RankedSet(face_set, quality, plane))
-    return sorted(
-        ranked,
-        key=lambda r: (
-            r.quality is None,
-            -round(r.quality.total if r.quality else 0, Q_RESOLUTION),
-            r.face_set.ids,
-        ),
-    )
+    rated = sorted((r for r in ranked if r.quality), key=lambda r: -r.quality.total)
+    unbuilt = sorted((r for r in ranked if not r.quality), key=lambda r: r.face_set.ids)
+    return _order_ties(rated) + unbuilt
+
+
+def _order_ties(rated: list[RankedSet]) -> list[RankedSet]:
+    """Best Q first; each run of sets within TIE of its first set's Q, by face ids."""
+    ordered: list[RankedSet] = []
+    start = 0
+    while start < len(rated):
+        leader = rated[start].quality.total
+        end = start
+        while end < len(rated) and leader - rated[end].quality.total <= TIE:
+            end += 1
+        ordered.extend(sorted(rated[start:end], key=lambda r: r.face_set.ids))
+        start = end
+    return ordered
 
 
 def _verified_grasp(ranked: RankedSet, polyhedron, mu, cone_edges, tol) -> Grasp | str:

@@ -203,7 +203,8 @@ def test_daqp_answers_when_osqp_stalls_on_tiny_friction(mu):
     assert alone.attempts[0] == (0.2, "osqp", "not found")  # the failure the fallback covers
 
 
-TETRAHEDRON = {  # fcgrasp plan scenarios/objects/tetrahedron.stl --mu 0.5, grasp 0
+TETRAHEDRON = {  # fcgrasp plan scenarios/objects/tetrahedron.stl --mu 0.5, grasp 0, renumbered
+    # cyclically (finger 1 on face 3: float32 noise chose that thumb before ties had a tolerance)
     "points": [[-0.015, 0.0086602538, 0.0163299310], [0.0, -0.0173205086, 0.0163299312],
                [0.015, 0.0086602538, 0.0163299310]],
     "normals": [[0.8164965896, -0.4714045009, -0.3333333401], [0.0, 0.9428090350, -0.3333333518],

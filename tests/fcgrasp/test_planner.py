@@ -189,6 +189,24 @@ def test_plan_is_deterministic():
         assert np.array_equal(a.points, b.points)
 
 
+def test_float32_noise_does_not_reorder_sets_of_equal_quality():
+    # The shipped box turned 37 deg about z and stored as float32 (an STL): its mirrored
+    # sets (2, 1, 0) and (2, 3, 0) have Q 2.6e-7 apart, and ranking by Q to 1e-9 put the
+    # mirror first; within TIE they are tied and go by their ids, as on the original box.
+    box = trimesh.load(OBJECTS / "box.obj", force="mesh", process=False)
+    turned = box.copy()
+    turned.apply_transform(
+        trimesh.transformations.translation_matrix([0.3, -0.2, 0])
+        @ trimesh.transformations.rotation_matrix(np.radians(37.0), [0, 0, 1])
+    )
+
+    def ranking(mesh):
+        solid = polyhedron_from_arrays(mesh.vertices.astype(np.float32), mesh.faces, "box.stl")
+        return [g.face_set.ids for g in plan(solid, mu=0.5, top_k=6).grasps]
+
+    assert ranking(turned) == ranking(box)
+
+
 def test_tetrahedron_grasp_uses_the_tip_plane():
     # Its side normals lean 28.1 deg from a grasp plane orthogonal to A3, more than
     # atan(0.5): the planner takes Π_p parallel to the tip plane (z = -1/3) instead.
