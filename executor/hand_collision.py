@@ -34,6 +34,9 @@ OBJECT_MARGIN = 0.001
 TABLE_MARGIN = 0.001
 TIP_PENETRATION = 0.0005
 SELF_MARGIN = 0.0
+FORCED_SLACK = 1e-9
+"""How much deeper than a rule's threshold (m) a violation must be to be :func:`forced_collisions`'s
+(rounding of the targets and of coal's distances)."""
 
 
 @dataclass(frozen=True)
@@ -197,6 +200,38 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
             if distance < allowed:
                 found.append(Collision(body_name(hand, item.geometry), "object", distance))
     found.extend(_self_collisions(hand, poses))
+    return found
+
+
+def forced_collisions(hand: Hand, centres: np.ndarray, tolerance: float) -> list[Collision]:
+    """Fingertip collisions that every configuration with its fingertip centres within
+    ``tolerance`` of ``centres`` (rows = fingers 1, 2, 3, world) has, whatever the wrist and joints.
+
+    A fingertip sphere (radius r) centred within ``tolerance`` of c_i reaches down to
+    z = c_i,z + tolerance - r at best: below the table when that is negative. Two
+    fingertip spheres are |c_i - c_j| + 2 tolerance - r_i - r_j apart at best (coal's
+    sphere-sphere distance is that exactly, signed): an overlap when that is below
+    :data:`SELF_MARGIN`. Each collision carries that best-case distance. These are
+    the rules of :func:`find_collisions` for the fingertips, so a configuration that
+    :func:`find_collisions` passes is never within ``tolerance`` of targets that
+    this function rejects: reach rejects such targets before any IK.
+    """
+    objects = hand.collision_model.geometryObjects
+    tips = [
+        next(k for k, obj in enumerate(objects) if obj.name.startswith(digit + "_tip"))
+        for digit in DIGITS
+    ]
+    radii = [float(objects[k].geometry.radius) for k in tips]
+    centres = np.asarray(centres, dtype=float).reshape(3, 3)
+    found = []
+    for k, centre, radius in zip(tips, centres, radii, strict=True):
+        low = float(centre[2]) + tolerance - radius
+        if low < -1e-12 - FORCED_SLACK:
+            found.append(Collision(body_name(hand, k), "table", low))
+    for (i, a), (j, b) in combinations(enumerate(tips), 2):
+        gap = float(np.linalg.norm(centres[i] - centres[j])) + 2 * tolerance - radii[i] - radii[j]
+        if gap < SELF_MARGIN - FORCED_SLACK:
+            found.append(Collision(body_name(hand, a), body_name(hand, b), gap))
     return found
 
 

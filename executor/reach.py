@@ -19,7 +19,12 @@ side of the contacts the palm is on (docs/hand.md), and when every IK start
 (the Fig. 1a hand fitted to the targets, and its turns) has the palm wholly
 below z = 0, the IK could only fight the table clearance (it spent 200
 iterations, 0.9 s, on the box's top grasp). Fingers 1 and 2 swapped put the
-palm on the other side.
+palm on the other side. Last, a grasp whose targets force a fingertip collision
+(:func:`executor.hand_collision.forced_collisions`: a fingertip target less than
+r - 0.5 mm above the table, or two closer than 2r - 1 mm) is rejected: no
+configuration within the tolerance of those targets passes rule 3, so the IK
+could only spend its 5 x 40 iterations on it (20-50 s for the shipped cube at
+0.3 scale, whose side contacts are 7.5 mm up).
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ import numpy as np
 import pinocchio as pin
 
 from executor.hand import Hand
-from executor.hand_collision import Scene, highest_point, palm_object
+from executor.hand_collision import Scene, forced_collisions, highest_point, palm_object
 from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
 from executor.json_fields import JsonFields
 from executor.kinematics import fingertips
@@ -267,6 +272,34 @@ def _reason(result: IKResult, options: IKOptions) -> str:
     return "collision: " + "; ".join(str(c) for c in best.collisions)
 
 
+def rejected_before_ik(hand: Hand, targets: Targets, options: IKOptions) -> str | None:
+    """Why a grasp's targets are unreachable before any IK (the module docstring), or None."""
+    span = hand_span(hand)
+    widest = max(
+        float(np.linalg.norm(targets.centres[i] - targets.centres[j]))
+        for i, j in ((0, 2), (1, 2), (0, 1))
+    )
+    if widest > span:
+        return (
+            f"wider than the hand's span: fingertip targets {widest * 1e3:.0f} mm apart "
+            f"> {span * 1e3:.0f} mm"
+        )
+    top = max(palm_top(hand, wrist) for wrist in start_poses(hand, targets, options.starts))
+    if top < 0.0:
+        return (
+            "palm under the table: fingers 1 and 2 in this order put the palm on the table's "
+            f"side of the contacts (every IK start has it {-top * 1e3:.0f} mm or more below)"
+        )
+    forced = forced_collisions(hand, targets.centres, options.position_tolerance)
+    if forced:
+        return (
+            "collision whatever the IK: "
+            + "; ".join(str(c) for c in forced)
+            + f" at best, fingertips within {options.position_tolerance * 1e3:g} mm of the targets"
+        )
+    return None
+
+
 def assess(
     hand: Hand,
     grasp: PlannedGrasp,
@@ -279,30 +312,9 @@ def assess(
     points = np.array([pose.act(p) for p in grasp.points])
     normals = grasp.normals @ pose.rotation.T
     targets = Targets.from_contacts(points, normals, hand.tip_radius)
-    span = hand_span(hand)
-    widest = max(
-        float(np.linalg.norm(targets.centres[i] - targets.centres[j]))
-        for i, j in ((0, 2), (1, 2), (0, 1))
-    )
-    if widest > span:
-        return Report(
-            grasp.index,
-            False,
-            f"wider than the hand's span: fingertip targets {widest * 1e3:.0f} mm apart "
-            f"> {span * 1e3:.0f} mm",
-            grasp.fingers_swapped,
-            targets=targets,
-        )
-    top = max(palm_top(hand, wrist) for wrist in start_poses(hand, targets, options.starts))
-    if top < 0.0:
-        return Report(
-            grasp.index,
-            False,
-            "palm under the table: fingers 1 and 2 in this order put the palm on the table's "
-            f"side of the contacts (every IK start has it {-top * 1e3:.0f} mm or more below)",
-            grasp.fingers_swapped,
-            targets=targets,
-        )
+    reason = rejected_before_ik(hand, targets, options)
+    if reason is not None:
+        return Report(grasp.index, False, reason, grasp.fingers_swapped, targets=targets)
     result = solve_grasp_ik(hand, targets, scene, options)
     best = result.best
     reachable = best.feasible(options)

@@ -102,3 +102,52 @@ def test_proximal_stays_clear_of_the_palm_over_a_grid_of_its_range(digit: str) -
         for p in np.linspace(hand.lower[prox], hand.upper[prox], 19)
     ]
     assert min(distances) == pytest.approx(0.006, abs=1e-6)
+
+
+def _tip_collisions(found: list) -> set[tuple[str, str]]:
+    return {(c.body, c.other) for c in found if c.body.endswith("_tip")}
+
+
+def test_forced_collisions_are_found_by_every_configuration_near_the_targets() -> None:
+    """Soundness of the pre-IK rejection: a configuration whose fingertips are within the
+    tolerance of targets has every collision forced_collisions names for those targets
+    (worst case: each target the tolerance away from its fingertip), and it is not vacuous."""
+    hand = default_hand()
+    rng = np.random.default_rng(5)
+    tolerance = 0.0005
+    fired = 0
+    for _ in range(400):
+        wrist = pin.SE3(pin.exp3(rng.normal(size=3)), rng.uniform([-0.1, -0.1, 0.0], 0.12))
+        q = hand.configuration(wrist, rng.uniform(hand.lower, hand.upper))
+        data = update(hand, q)
+        tips = np.array([data.oMf[i].translation for i in hand.tip_frame_ids])
+        away = rng.normal(size=(3, 3))
+        targets = tips + tolerance * away / np.linalg.norm(away, axis=1, keepdims=True)
+        forced = _tip_collisions(hand_collision.forced_collisions(hand, targets, tolerance))
+        assert forced <= _tip_collisions(find_collisions(hand, data, None))
+        fired += bool(forced)
+    assert fired > 40
+
+
+@pytest.mark.parametrize(("offset", "forced"), [(-1e-6, True), (1e-6, False)])
+def test_a_fingertip_target_is_forced_below_the_table_from_r_minus_the_tolerance(
+    offset: float, forced: bool
+) -> None:
+    hand = default_hand()
+    z = hand.tip_radius - 0.0005 + offset
+    targets = np.array([[0.0, 0.0, z], [0.05, 0.0, 0.05], [0.0, 0.05, 0.05]])
+    found = hand_collision.forced_collisions(hand, targets, 0.0005)
+    assert [(c.body, c.other) for c in found] == ([("f1_tip", "table")] if forced else [])
+    if forced:
+        assert found[0].distance == pytest.approx(offset, abs=1e-12)
+
+
+@pytest.mark.parametrize(("offset", "forced"), [(-1e-6, True), (1e-6, False)])
+def test_fingertip_targets_are_forced_to_overlap_closer_than_2r_minus_twice_the_tolerance(
+    offset: float, forced: bool
+) -> None:
+    hand = default_hand()
+    gap = 2 * hand.tip_radius - 2 * 0.0005 + offset
+    targets = np.array([[0.0, 0.0, 0.05], [0.0, gap, 0.05], [0.1, 0.0, 0.05]])
+    found = hand_collision.forced_collisions(hand, targets, 0.0005)
+    assert [(c.body, c.other) for c in found] == ([("f1_tip", "f2_tip")] if forced else [])

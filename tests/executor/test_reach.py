@@ -112,12 +112,36 @@ def test_without_grasps_list_the_single_grasp_is_used(tmp_path, capsys):
 
 
 def test_fingers_too_close_together_collide_and_are_unreachable(tmp_path, capsys):
-    # Two 20 mm fingertips 12 mm apart on the same face must overlap.
+    # Two 20 mm fingertips 12 mm apart on the same face must overlap: rejected before the
+    # IK (which spent 200 iterations on it), 12 + 2 x 0.5 - 20 = -7 mm apart at best.
     points = [[0.025, -0.006, 0.03], [0.025, 0.006, 0.03], [-0.025, 0.0, 0.03]]
     normals = [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]]
     document = plan_document(OBJECTS / "cube.stl", [(points, normals)])
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
-    assert code == 1 and "f1_tip vs f2_tip" in doc["tried"][0]["reason"]
+    tried = doc["tried"][0]
+    assert code == 1 and tried["report"]["iterations"] == 0
+    assert tried["reason"].startswith("collision whatever the IK: f1_tip vs f2_tip (-7.00 mm)")
+
+
+def test_a_cube_too_small_for_the_fingertips_is_unreachable_before_any_ik(tmp_path, capsys):
+    """The shipped cube at a third of its size (15 mm): a side contact is 7.5 mm above the
+    table, so a 10 mm fingertip on it is below the table whatever the IK does. Every
+    candidate is rejected before the IK; the IK spent 1200 iterations (20-50 s) on them."""
+    from executor.cli.output import to_jsonable
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.planner import plan
+    from fcgrasp.report import plan_document as planner_document
+
+    cube = load_polyhedron(OBJECTS / "cube.stl", scale=0.3).with_support_faces([4])
+    result = plan(cube, 0.5, top_k=5)
+    document = to_jsonable({"schema": 1, **planner_document(result, scale=0.3)})
+    code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
+    assert code == 1 and not doc["reachable"] and len(doc["tried"]) == 10
+    assert all(t["report"]["iterations"] == 0 for t in doc["tried"])
+    reasons = [t["reason"] for t in doc["tried"]]
+    forced = [r for r in reasons if r.startswith("collision whatever the IK: ")]
+    assert len(forced) == 6 and all("_tip vs table (-2.00 mm)" in r for r in forced)
+    assert all(r in forced or r.startswith("palm under the table") for r in reasons)
 
 
 @pytest.mark.parametrize(
