@@ -218,7 +218,10 @@ def solve_from(
         except StepQPError:
             # Clearance rows can contradict each other; step without them.
             failures += 1
-            step = _step(configuration, tasks, damping, limits, solvers, False)
+            try:
+                step = _step(configuration, tasks, damping, limits, solvers, False)
+            except StepQPError:
+                break  # OSQP solved neither QP: this start ends here, not converged
         configuration.integrate_inplace(step, 1.0)
         current = fingertips_from_data(hand, configuration.data).centres
         moved = float(np.linalg.norm(current - previous, axis=1).max())

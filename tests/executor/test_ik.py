@@ -9,8 +9,8 @@ from test_reach_plans import GRASPS, OBJECTS
 
 from executor.hand import default_hand
 from executor.hand_collision import Scene
-from executor.ik import IKOptions, Targets, fit_wrist, solve_grasp_ik, start_poses
-from executor.ik_qp import StepQP
+from executor.ik import IKOptions, Targets, fit_wrist, solve_from, solve_grasp_ik, start_poses
+from executor.ik_qp import StepQP, StepQPError
 from executor.kinematics import fingertips
 from fcgrasp.loading import load_polyhedron
 
@@ -110,3 +110,41 @@ def test_wrist_of_identity_configuration_round_trips(hand):
     q = hand.configuration(wrist, {"f1_prox": 0.4})
     assert hand.wrist_pose(q).isApprox(wrist)
     assert hand.joint_values(q)["f1_prox"] == 0.4
+
+
+def test_a_step_osqp_solves_neither_with_nor_without_clearance_ends_the_start(
+    hand, cube, monkeypatch
+):
+    def fail(self, P, c, G, h):
+        raise StepQPError("OSQP: maximum iterations reached")
+
+    monkeypatch.setattr(StepQP, "solve", fail)
+    targets = _targets(hand)
+    q = hand.configuration(start_poses(hand, targets, 1)[0])
+    attempt = solve_from(hand, targets, q, cube, IKOptions())
+    assert attempt.iterations == 1 and attempt.qp_failures == 1 and not attempt.converged
+    assert np.array_equal(attempt.q, q)
+
+
+def test_the_l_extrusion_grasp_whose_fallback_step_failed_gets_an_answer():
+    """The StepQPError of the fallback step (no clearance rows) left the IK: reach exited 2,
+    "bad input", on this valid plan (the L extrusion at 0.6 scale, moved on the table). Its
+    first start now ends early, unconverged, at that step."""
+    from test_reach_plans import plan_document
+
+    from executor.reach import parse_plan, scene_for
+
+    points = [[0.048, 0.009, 0.012], [0.0261174934726, 0.018, 0.012], [0.0, 0.009, 0.012]]
+    normals = [[-1, 0, 0], [0, -1, 0], [1, 0, 0]]
+    plan = parse_plan(plan_document(OBJECTS / "l_extrusion.obj", [(points, normals)], 0.6))
+    values = [-0.26344942359397827, -0.03493654590245954, 0.0, 0.0, -0.0, 2.392995275360833]
+    pose, scene = scene_for(plan, values)
+    hand = default_hand()
+    grasp = plan.grasps[0]
+    targets = Targets.from_contacts(
+        [pose.act(p) for p in grasp.points], grasp.normals @ pose.rotation.T, hand.tip_radius
+    )
+    result = solve_grasp_ik(hand, targets, scene, IKOptions(starts=1))
+    attempt = result.attempts[0]
+    assert attempt.qp_failures > 0 and not attempt.converged
+    assert attempt.iterations < IKOptions().max_iterations
