@@ -26,12 +26,12 @@ import numpy as np
 import pink
 import pinocchio as pin
 from pink.limits import ConfigurationLimit
-from pink.tasks import FrameTask, PostureTask
+from pink.tasks import PostureTask
 
-from executor.hand import TIP_FRAMES, Hand
+from executor.hand import Hand
 from executor.hand_collision import Collision, Scene, find_collisions
 from executor.ik_qp import StepQP, StepQPError
-from executor.ik_terms import ClearanceLimit, PadLimit, PadTask, StepLimit
+from executor.ik_terms import ClearanceLimit, PadLimit, PadTask, StepLimit, TipTask
 from executor.kinematics import fingertips, fingertips_from_data
 
 
@@ -190,11 +190,7 @@ def solve_from(
     """Iterate pink's differential IK from one start configuration."""
     model = hand.model
     configuration = pink.Configuration(model, model.createData(), q_start)
-    tip_tasks = []
-    for frame, centre in zip(TIP_FRAMES, targets.centres, strict=True):
-        task = FrameTask(frame, position_cost=1.0, orientation_cost=0.0, lm_damping=1e-3)
-        task.set_target(pin.SE3(np.eye(3), centre))
-        tip_tasks.append(task)
+    tips = TipTask(hand, targets.centres)
     posture = PostureTask(cost=options.shaping[1])
     posture.set_target(hand.configuration(pin.SE3.Identity()))
     pads = PadTask(hand.tip_frame_ids, targets.normals, options.shaping[0])
@@ -207,7 +203,7 @@ def solve_from(
         PadLimit(hand.tip_frame_ids, targets.normals, options.pad_limit - options.pad_margin),
     ]
     clearance = ClearanceLimit(hand, scene)
-    tasks = [*tip_tasks, pads, posture]
+    tasks = [tips, pads, posture]
     solvers: dict[bool, StepQP] = {}
     previous = fingertips_from_data(hand, configuration.data).centres
     converged, failures, iteration, polishing = False, 0, 0, False

@@ -1,7 +1,12 @@
-"""The hand's own pink terms: fingertip-pad alignment, pad cone, step bound, clearance.
+"""The hand's own pink terms: fingertip position, pad alignment, pad cone, step, clearance.
 
-pink supplies frame and posture tasks and joint limits; these four add what a
-grasp needs. Notation: d_i is the pad direction of fingertip i (world), n_i the
+pink supplies the posture task and joint limits; these five add what a grasp
+needs. The fingertip task is not pink's FrameTask: with no orientation cost,
+that task's error is still the linear part of log6(T_tip^-1 T_target), which
+depends on the tip frame's rotation relative to the target's (world-fixed)
+axes, so the IK's steps, and hence its answers, changed when the object was
+turned about the vertical (an object yawed by 0.25 rad went from reachable to
+"contact off the pad"). Notation: d_i is the pad direction of fingertip i (world), n_i the
 inward contact normal it should face, w its angular velocity, J_w the angular
 part of the fingertip frame's world-aligned Jacobian, so that dd_i/dt = w x d_i.
 """
@@ -40,6 +45,39 @@ def _pads_and_angular_jacobians(
     pads = np.array([data.oMf[i].rotation @ PAD_AXIS for i in frame_ids])
     jacobians = [pin.getFrameJacobian(model, data, i, WORLD_ALIGNED)[3:] for i in frame_ids]
     return pads, jacobians
+
+
+class TipTask(Task):
+    """Fingertip centres on their targets: e = [p_i - c_i], J = [J_p,i] (world-aligned).
+
+    Every term is a world vector or a rotation-invariant norm, so turning the
+    targets turns the steps with them. Levenberg-Marquardt damping as pink's
+    FrameTask: ``lm_damping`` |e|^2 on the whole step.
+    """
+
+    def __init__(
+        self, hand: Hand, centres: np.ndarray, cost: float = 1.0, lm_damping: float = 1e-3
+    ) -> None:
+        super().__init__(cost=cost, lm_damping=lm_damping)
+        self.hand = hand
+        self.centres = np.asarray(centres, dtype=float).reshape(-1, 3)
+
+    def __repr__(self) -> str:
+        return f"TipTask(cost={self.cost}, lm_damping={self.lm_damping})"
+
+    def compute_error(self, configuration: Configuration) -> np.ndarray:
+        data = configuration.data
+        tips = np.array([data.oMf[i].translation for i in self.hand.tip_frame_ids])
+        return (tips - self.centres).reshape(-1)
+
+    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
+        model, data = configuration.model, configuration.data
+        return np.vstack(
+            [
+                pin.getFrameJacobian(model, data, i, WORLD_ALIGNED)[:3]
+                for i in self.hand.tip_frame_ids
+            ]
+        )
 
 
 class PadTask(Task):

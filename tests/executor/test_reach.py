@@ -396,3 +396,47 @@ def test_plan_text_numbers_the_grasps_from_0_as_the_json_and_reach_do(capsys):
     out = capsys.readouterr().out
     assert "\ngrasp 0: faces" in out and "\ngrasp 1: faces" in out and "grasp 2:" not in out
     assert "sets pass the orientation test of §3.1" in out
+
+
+def _hexagonal_prism(path: Path, radius: float = 0.03, height: float = 0.06) -> Path:
+    """An OBJ hexagonal prism on z = 0, a vertex on +x, faces wound outwards."""
+    angles = np.arange(6) * np.pi / 3
+    ring = [(radius * np.cos(a), radius * np.sin(a)) for a in angles]
+    lines = [f"v {x:.17g} {y:.17g} {z:g}" for z in (0.0, height) for x, y in ring]
+    lines += [f"f 1 {i + 2} {i + 1}" for i in range(1, 5)]  # bottom, facing down
+    lines += [f"f 7 {i + 7} {i + 8}" for i in range(1, 5)]  # top, facing up
+    for i in range(6):
+        j = (i + 1) % 6
+        lines += [f"f {i + 1} {j + 1} {j + 7}", f"f {i + 1} {j + 7} {i + 7}"]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("yaw", [0.25, 0.5, 1.0, 2.0, -1.0])
+def test_a_turn_about_the_vertical_does_not_change_reachability(tmp_path, capsys, yaw):
+    """The table is unchanged and the wrist free, so the IK turns with the object.
+
+    The fingertip task was pink's FrameTask, whose position error depends on the
+    tip frame's rotation relative to the world axes: grasp 0 of this prism was
+    reachable at yaw 0 and "contact off the pad: finger 1 108 deg" at 0.25.
+    """
+    mesh = _hexagonal_prism(tmp_path / "hexprism.obj")
+    half = 0.03 * np.sqrt(3) / 2
+    side = (np.cos(np.pi / 6), np.sin(np.pi / 6))
+    points = [
+        [half * side[0], half * side[1], 0.03],
+        [-half * side[0], half * side[1], 0.03],
+        [0.0, -half, 0.03],
+    ]
+    normals = [[-side[0], -side[1], 0.0], [side[0], -side[1], 0.0], [0.0, 1.0, 0.0]]
+    path = write_plan(tmp_path, "plan.json", plan_document(mesh, [(points, normals)]))
+    reports = []
+    for turn in (0.0, yaw):
+        code, doc = _reach(capsys, path, "--object-pose", "0", "0", "0", "0", "0", str(turn))
+        reports.append(doc["tried"][0])
+    assert code == 0 and reports[0]["reachable"] and reports[1]["reachable"]
+    for report in reports:
+        assert report["reason"] is None and not report["fingers_swapped"]
+    np.testing.assert_allclose(
+        reports[1]["report"]["pad_angles_deg"], reports[0]["report"]["pad_angles_deg"], atol=1e-6
+    )
