@@ -372,13 +372,16 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
 
 
 def candidates(plan: Plan) -> list[PlannedGrasp]:
-    """The grasps to try: all in rank order, then each again with fingers 1 and 2 swapped.
+    """The grasps to try: in rank order, each as planned and then with fingers 1 and 2 swapped.
 
     The planner's finger order decides the side of the contacts the palm is on
     (docs/hand.md); the swapped order is the same contacts with the palm on
-    the other side, tried only when no grasp is reachable as planned.
+    the other side. The labelling is geometric, not a quality, so a grasp in
+    either order comes before the next grasp (an L extrusion turned so that
+    its grasps 0-3 needed swapped fingers executed grasp 4, Q = 0, when grasp
+    0 swapped, Q = 0.744, was reachable).
     """
-    return [*plan.grasps, *(grasp.with_fingers_swapped() for grasp in plan.grasps)]
+    return [order for grasp in plan.grasps for order in (grasp, grasp.with_fingers_swapped())]
 
 
 def reach_plan(

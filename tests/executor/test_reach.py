@@ -90,7 +90,12 @@ def test_fingers_that_put_the_palm_under_the_table_are_rejected_before_the_ik(tm
     mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
     document = plan_document(OBJECTS / "box.obj", [mirrored, GRASPS["box.obj"][0]])
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
-    assert code == 0 and doc["grasp_index"] == 1
+    # Grasp 0 swapped is the box's grasp: tried before grasp 1 (executor.reach.candidates).
+    assert code == 0 and doc["grasp_index"] == 0 and doc["fingers_swapped"]
+    assert [(t["grasp_index"], t["fingers_swapped"]) for t in doc["tried"]] == [
+        (0, False),
+        (0, True),
+    ]
     first = doc["tried"][0]
     assert first["reason"].startswith("palm under the table: fingers 1 and 2 in this order")
     assert first["report"]["iterations"] == 0

@@ -168,9 +168,9 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     first = tried[0]
     assert not first.fingers_swapped
     assert first.reason.startswith("no clear approach: finger 1 retracts only")
-    assert [r.fingers_swapped for r in tried] == [False] * (len(tried) // 2) + [True] * (
-        len(tried) // 2
-    )
+    # Each grasp as planned, then swapped, before the next grasp.
+    assert [r.fingers_swapped for r in tried] == [False, True] * (len(tried) // 2)
+    assert [r.grasp_index for r in tried] == [k for k in range(len(tried) // 2) for _ in "ab"]
 
 
 def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
