@@ -65,11 +65,11 @@ class ForceProblem:
     fingers: tuple[int, ...] = (1, 2, 3)
 
     def __post_init__(self) -> None:
-        points = _array(self.points, "contact points").reshape(-1, 3)
+        points = finite_array(self.points, "contact points").reshape(-1, 3)
         k = len(points)
         if k == 0:
             raise InputError("a force problem needs at least one contact")
-        values = {"points": points, "normals": _array(self.normals, "contact normals")}
+        values = {"points": points, "normals": finite_array(self.normals, "contact normals")}
         if values["normals"].shape != (k, 3):
             raise InputError("each contact needs one normal [nx, ny, nz]")
         normal_lengths(values["normals"])
@@ -135,7 +135,8 @@ def constraint_matrices(problem: ForceProblem, margin: float | None = None) -> C
     )
 
 
-def _array(value, what: str, finite: bool = True) -> np.ndarray:
+def finite_array(value, what: str, finite: bool = True) -> np.ndarray:
+    """``value`` as a float array, or InputError naming ``what`` (NaN always, inf if finite)."""
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -159,9 +160,9 @@ def check_settings(count: int = 3, **settings) -> None:
 def _settings(source, k: int) -> dict:
     """The validated non-contact fields of ``source`` (a problem) for k contacts."""
     values = {
-        "center_of_mass": _array(source.center_of_mass, "the centre of mass"),
-        "gravity": _array(source.gravity, "gravity"),
-        "external_wrench": _array(source.external_wrench, "the external wrench"),
+        "center_of_mass": finite_array(source.center_of_mass, "the centre of mass"),
+        "gravity": finite_array(source.gravity, "gravity"),
+        "external_wrench": finite_array(source.external_wrench, "the external wrench"),
         "mu": real_number(source.mu, "mu"),
         "mass": real_number(source.mass, "the mass"),
         "margin": real_number(source.margin, "the friction margin"),
@@ -199,8 +200,8 @@ def _limits(f_min, f_max, fingers: tuple[int, ...]) -> dict:
     k = len(fingers)
     if np.size(f_min) not in (1, k) or np.size(f_max) not in (1, k):
         raise InputError(f"f_min and f_max must be one number or one per finger ({k})")
-    f_min = np.broadcast_to(_array(f_min, "f_min"), (k,)).copy()
-    f_max = np.broadcast_to(_array(f_max, "f_max", finite=False), (k,)).copy()
+    f_min = np.broadcast_to(finite_array(f_min, "f_min"), (k,)).copy()
+    f_max = np.broadcast_to(finite_array(f_max, "f_max", finite=False), (k,)).copy()
     if (f_min < 0).any():
         raise InputError(f"f_min must be >= 0 N, got {_newtons(f_min)}")
     if (f_max <= 0).any():

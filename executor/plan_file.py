@@ -15,7 +15,7 @@ from fcgrasp.errors import InputError
 FINGERS = [1, 2, 3]
 UNIT_TOLERANCE = 1e-3
 """How far from 1 the length of a contact normal read from a file may be (it is then made
-unit); executor.reach.UNIT_TOLERANCE is the same rule for a plan's normals."""
+unit), for every command that reads contacts (:func:`check_unit_normal`)."""
 
 
 @dataclass(frozen=True)

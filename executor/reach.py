@@ -37,16 +37,22 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from executor.force_problem import finite_array
 from executor.hand import Hand
 from executor.hand_collision import Scene, forced_collisions, highest_point, palm_object
 from executor.ik import IKOptions, IKResult, Targets, solve_grasp_ik, start_poses
 from executor.json_fields import JsonFields
 from executor.kinematics import fingertips
 from executor.object_pose import TABLE_TOLERANCE, check_pose_values
-from executor.plan_file import PlannedContacts, grasp_contacts, planned_grasps
+from executor.plan_file import (
+    PlannedContacts,
+    check_unit_normal,
+    grasp_contacts,
+    planned_grasps,
+)
 from fcgrasp.errors import InputError
 from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
-from fcgrasp.limits import normal_lengths
+from fcgrasp.limits import check_mu, normal_lengths
 
 if TYPE_CHECKING:
     from fcgrasp.planner import Plan as PlannerPlan
@@ -117,6 +123,7 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
     fields = fields or JsonFields(Path("plan"))
     fields.schema(document)
     obj = fields.field(document, "object")
+    _check_physics(document, obj, fields)
     source = fields.field(obj, "source", "object")
     if not isinstance(source, str) or not source:
         raise fields.error("object.source", "a mesh file name", source)
@@ -142,6 +149,24 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
         raise fields.error("object.angle_tolerance", "an angle in [0, pi/2) radians", angle)
     mesh = _mesh_path(source, base, fields)
     return Plan(mesh, scale, grasps, support_faces, angle, str(fields.source))
+
+
+def _check_physics(document: dict, obj: dict, fields: JsonFields) -> None:
+    """InputError for a ``mu`` or ``object.center_of_mass`` that check and forces refuse.
+
+    reach uses neither, but a plan they refuse (NaN centre of mass, mu = 0) is bad
+    input for every command. Either may be absent (a hand-made plan for reach).
+    """
+    mu = fields.number(document["mu"], "'mu'") if "mu" in document else None
+    com = obj.get("center_of_mass")
+    com = None if com is None else fields.vector(com, 3, "object.center_of_mass")
+    try:
+        if mu is not None:
+            check_mu(mu)
+        if com is not None:
+            finite_array(com, "the centre of mass")
+    except InputError as error:
+        raise InputError(f"{fields.source}: {error}") from None
 
 
 def _contact_faces(fields: JsonFields, grasp: dict, key: str) -> tuple[int | None, ...]:
@@ -184,15 +209,11 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
     )
 
 
-UNIT_TOLERANCE = 1e-3
-"""How far from 1 the length of a plan's contact normal may be (it is then made unit)."""
-
-
 def _planned_grasp(
     contacts: PlannedContacts, index: int, fields: JsonFields, faces: tuple | None = None
 ) -> PlannedGrasp:
-    """A grasp's contacts as arrays; each normal of length 1 within :data:`UNIT_TOLERANCE`
-    (a JSON number has 17 digits; [0, -5, 0] was silently normalised), made unit."""
+    """A grasp's contacts as arrays; each normal of length 1 within
+    :data:`executor.plan_file.UNIT_TOLERANCE` (as check and forces read it), made unit."""
     points, normals = np.array(contacts.points), np.array(contacts.normals)
     where = f"{fields.source}: grasps[{index}]"
     if not (np.isfinite(points).all() and np.isfinite(normals).all()):
@@ -201,12 +222,8 @@ def _planned_grasp(
         lengths = normal_lengths(normals)
     except InputError as error:
         raise InputError(f"{where}: {error}") from None
-    for i, length in enumerate(lengths):
-        if abs(length - 1.0) > UNIT_TOLERANCE:
-            raise InputError(
-                f"{where}: the normal of finger {i + 1} has length {length:.6g}; a unit vector "
-                f"(within {UNIT_TOLERANCE:g}) expected"
-            )
+    for i, normal in enumerate(normals.tolist()):
+        check_unit_normal(normal, f"{where}: the normal of finger {i + 1}")
     return PlannedGrasp(index, points, normals / lengths[:, None], faces=faces)
 
 

@@ -202,6 +202,13 @@ def test_a_cube_too_small_for_the_fingertips_is_unreachable_before_any_ik(tmp_pa
             lambda d: d["grasps"][0]["contacts"][0].update(normal=[-5, 0, 0]),
             "grasps[0]: the normal of finger 1 has length 5; a unit vector (within 0.001)",
         ),
+        # reach answered plans that check and forces refuse (exit 0)
+        (
+            lambda d: d["object"].update(center_of_mass=[0.0, float("nan"), 0.0]),
+            "plan.json: the centre of mass must be finite numbers",
+        ),
+        (lambda d: d.update(mu=0), "plan.json: mu must be a positive number up to 1000, got 0"),
+        (lambda d: d.update(mu="0.5"), "'mu' must be a number"),
         # A null source was looked up as the file "None".
         (lambda d: d["object"].update(source=None), "object.source must be a mesh file name"),
         (lambda d: d.update(grasps={"a": 1}), "grasps must be a list of objects"),
