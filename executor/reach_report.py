@@ -21,9 +21,11 @@ def _summary(report) -> dict:
     }
 
 
-def document(hand, chosen, tried, pose: pin.SE3) -> dict:
+def document(hand, chosen, tried, pose: pin.SE3, no_grasp: str = "the plan has no grasp") -> dict:
     """The reach JSON document (schema 1, world frame, metres) of docs/hand.md; ``pose`` is
-    the object's (T_WO), given as ``object_pose``: xyz (m) and rpy (rad, Pinocchio's)."""
+    the object's (T_WO), given as ``object_pose``: xyz (m) and rpy (rad, Pinocchio's).
+    ``no_grasp`` is the reason when nothing was tried (:func:`executor.plan_file.no_grasp_reason`).
+    """
     out = {
         "object_pose": {
             "xyz": pose.translation.tolist(),
@@ -51,7 +53,7 @@ def document(hand, chosen, tried, pose: pin.SE3) -> dict:
     if chosen is None:
         grasps = len({r.grasp_index for r in tried})
         out["reason"] = (
-            "no grasp in the plan"
+            no_grasp
             if not tried
             else f"none of the {grasps} grasps is reachable, in either finger order"
         )

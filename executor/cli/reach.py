@@ -2,10 +2,10 @@
 
 Reads the output of ``fcgrasp plan --json``, places the object in the world
 (``--object-pose``, default: resting on the plan's support face, lowest point
-on the table z = 0), tries the grasps in rank order (then each with fingers 1
+on the table z = 0), tries the grasps in rank order (each as planned, then with fingers 1
 and 2 swapped) and reports the first reachable one: wrist pose, joint values,
 per-finger error and pad angle. Exit 0 when one is reachable, 1 when none is
-(each attempt's reason is listed), 2 on bad input.
+(each attempt's reason is listed) or the plan has none, 2 on bad input.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from executor.cli.common import read_json
 from executor.cli.output import format_table, print_json
 from executor.json_fields import JsonFields
 from executor.object_pose import check_pose_values
+from executor.plan_file import no_grasp_reason
 from executor.reach_report import document
 
 
@@ -45,13 +46,16 @@ def run(args: argparse.Namespace) -> int:
     pose = args.object_pose
     if pose is not None:
         pose = list(check_pose_values(pose, "--object-pose"))
-    plan = parse_plan(read_json(args.plan), base=args.plan.parent, fields=JsonFields(args.plan))
+    raw = read_json(args.plan)
+    plan = parse_plan(raw, base=args.plan.parent, fields=JsonFields(args.plan))
     hand = default_hand()
     placed, scene = scene_for(plan, pose)
     chosen, tried = reach_at(hand, plan, placed, scene)
-    doc = document(hand, chosen, tried, placed)
+    doc = document(hand, chosen, tried, placed, no_grasp_reason(raw))
     if args.json:
         print_json(doc)
+    elif not plan.grasps:  # as check and forces say it, without an empty table
+        print(f"no grasp: {doc['reason']}")
     else:
         rows = [
             [

@@ -394,12 +394,19 @@ def test_reach_reloads_the_mesh_with_the_plans_angle_tolerance(tmp_path, capsys)
     assert plan.angle_tolerance == pytest.approx(math.radians(1.0))
 
 
-def test_text_output_says_why_nothing_is_reachable(tmp_path, capsys):
-    # Only the empty table header was printed, exit 1; the reason was in --json alone.
+def test_a_plan_without_a_grasp_is_told_as_check_and_forces_tell_it(tmp_path, capsys):
+    # An empty table header, then "unreachable: no grasp in the plan" without the plan's reason.
     document = plan_document(OBJECTS / "box.obj", [])
-    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
-    assert code == 1
-    assert capsys.readouterr().out.rstrip().endswith("unreachable: no grasp in the plan")
+    document["reason"] = "no set of faces allows a force-closure grasp with mu = 0.3"
+    document["object"]["center_of_mass"] = [0.0, 0.0, 0.02]  # check reads it
+    path = write_plan(tmp_path, "plan.json", document)
+    expected = f"the plan has no grasp ({document['reason']})"
+    assert main(["reach", str(path)]) == 1
+    assert capsys.readouterr().out == f"no grasp: {expected}\n"
+    code, doc = _reach(capsys, path)
+    assert code == 1 and doc["reason"] == expected and doc["tried"] == []
+    assert main(["check", str(path)]) == 1
+    assert capsys.readouterr().out == f"no grasp: {expected}\n"
 
 
 def test_plan_text_numbers_the_grasps_from_0_as_the_json_and_reach_do(capsys):
