@@ -38,7 +38,7 @@ import numpy as np
 from scipy.optimize import lsq_linear
 
 from executor.hand import DIGITS, Hand
-from executor.hand_collision import Scene, find_collisions
+from executor.hand_collision import Scene, find_collisions, millimetres
 from executor.kinematics import fingertip_jacobians, fingertips, update
 
 STEP = 0.0005
@@ -83,7 +83,7 @@ class Approach:
         if self.ok:
             return None
         short = [
-            f"finger {i + 1} retracts only {r * 1e3:.1f} mm ({self.stopped[i]})"
+            f"finger {i + 1} retracts only {millimetres(r, self.gap, 1)} mm ({self.stopped[i]})"
             for i, r in enumerate(self.retraction)
             if r < self.gap - 1e-6
         ]

@@ -39,6 +39,16 @@ FORCED_SLACK = 1e-9
 (rounding of the targets and of coal's distances)."""
 
 
+def millimetres(value: float, limit: float, decimals: int = 2) -> str:
+    """``value`` (m) in mm with ``decimals`` decimals, more (up to 6) until it differs from
+    ``limit`` (m) rounded alike, never "-0.0": a message compares them, and 0.998 mm against
+    a 1 mm clearance read "1.00 mm", a retraction of -1e-9 m "-0.0 mm"."""
+    value, limit = value * 1e3, limit * 1e3
+    while decimals < 6 and round(value, decimals) == round(limit, decimals):
+        decimals += 1
+    return f"{round(value, decimals) + 0.0:.{decimals}f}"
+
+
 @dataclass(frozen=True)
 class Collision:
     """One violated clearance: ``body`` against ``other`` ("object", "table" or a body)."""
@@ -46,12 +56,14 @@ class Collision:
     body: str
     other: str
     distance: float
+    limit: float = 0.0
+    """The clearance (m) the distance is below."""
 
     def as_dict(self) -> dict:
         return {"body": self.body, "other": self.other, "distance_mm": self.distance * 1e3}
 
     def __str__(self) -> str:
-        return f"{self.body} vs {self.other} ({self.distance * 1e3:.2f} mm)"
+        return f"{self.body} vs {self.other} ({millimetres(self.distance, self.limit)} mm)"
 
 
 @dataclass(eq=False)
@@ -190,7 +202,7 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
         margin = 0.0 if kind == "tip" else TABLE_MARGIN
         low = lowest_point(obj.geometry, poses[k])
         if low < margin - 1e-12:
-            found.append(Collision(body_name(hand, k), "table", low))
+            found.append(Collision(body_name(hand, k), "table", low, margin))
     if scene is not None:
         inside = scene.contains(np.array([pose.translation for pose in poses]))
         for item in object_distances(hand, data, scene):
@@ -198,7 +210,7 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
             allowed = -TIP_PENETRATION if kind == "tip" else OBJECT_MARGIN
             distance = -abs(item.distance) if inside[item.geometry] else item.distance
             if distance < allowed:
-                found.append(Collision(body_name(hand, item.geometry), "object", distance))
+                found.append(Collision(body_name(hand, item.geometry), "object", distance, allowed))
     found.extend(_self_collisions(hand, poses))
     return found
 
@@ -231,7 +243,7 @@ def forced_collisions(hand: Hand, centres: np.ndarray, tolerance: float) -> list
     for (i, a), (j, b) in combinations(enumerate(tips), 2):
         gap = float(np.linalg.norm(centres[i] - centres[j])) + 2 * tolerance - radii[i] - radii[j]
         if gap < SELF_MARGIN - FORCED_SLACK:
-            found.append(Collision(body_name(hand, a), body_name(hand, b), gap))
+            found.append(Collision(body_name(hand, a), body_name(hand, b), gap, SELF_MARGIN))
     return found
 
 
@@ -280,5 +292,5 @@ def _self_collisions(hand: Hand, poses: list[pin.SE3]) -> list[Collision]:
             objects[i].geometry, poses[i], objects[j].geometry, poses[j], request, result
         )
         if d < SELF_MARGIN:
-            found.append(Collision(body_name(hand, i), body_name(hand, j), float(d)))
+            found.append(Collision(body_name(hand, i), body_name(hand, j), float(d), SELF_MARGIN))
     return found

@@ -151,3 +151,21 @@ def test_fingertip_targets_are_forced_to_overlap_closer_than_2r_minus_twice_the_
     targets = np.array([[0.0, 0.0, 0.05], [0.0, gap, 0.05], [0.1, 0.0, 0.05]])
     found = hand_collision.forced_collisions(hand, targets, 0.0005)
     assert [(c.body, c.other) for c in found] == ([("f1_tip", "f2_tip")] if forced else [])
+
+
+def test_distances_are_printed_with_the_digits_that_tell_them_from_their_limit():
+    """0.998 mm against the 1 mm object clearance read "(1.00 mm)"; a retraction "-0.0 mm"."""
+    from executor.approach import Approach
+
+    collision = hand_collision.Collision(
+        "f1_distal", "object", 0.000998, hand_collision.OBJECT_MARGIN
+    )
+    assert str(collision) == "f1_distal vs object (0.998 mm)"
+    assert (
+        str(hand_collision.Collision("f1_tip", "f2_tip", -0.007)) == "f1_tip vs f2_tip (-7.00 mm)"
+    )
+    assert hand_collision.millimetres(0.0019999, 0.002, 1) == "1.9999"
+    approach = Approach(
+        np.zeros((1, 16)), np.array([0.003, 0.003, -1e-12]), 0, ("free", "free", "collision"), 0.002
+    )
+    assert approach.reason == "no clear approach: finger 3 retracts only 0.0 mm (collision) < 2 mm"
