@@ -70,12 +70,16 @@ def test_grasp_wider_than_the_hand_is_unreachable_with_that_reason(tmp_path, cap
 def test_grasps_are_tried_in_rank_order_and_the_first_reachable_is_reported(tmp_path, capsys):
     # (a 60 cm wide grasp of the 5 cm cube was the first one: contacts off the mesh are
     # bad input now, plan_mesh.check_contacts)
-    points, normals = GRASPS["cube.stl"][0]
-    mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
-    document = plan_document(OBJECTS / "cube.stl", [mirrored, GRASPS["cube.stl"][0]])
+    # Grasp 0 has two fingertips 12 mm apart: unreachable in either finger order.
+    close = (
+        [[0.025, -0.006, 0.03], [0.025, 0.006, 0.03], [-0.025, 0.0, 0.03]],
+        [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]],
+    )
+    document = plan_document(OBJECTS / "cube.stl", [close, GRASPS["cube.stl"][0]])
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
-    assert code == 0 and doc["grasp_index"] == 1
-    assert [t["reachable"] for t in doc["tried"]] == [False, True]
+    assert code == 0 and doc["grasp_index"] == 1 and not doc["fingers_swapped"]
+    tried = [(t["grasp_index"], t["fingers_swapped"], t["reachable"]) for t in doc["tried"]]
+    assert tried == [(0, False, False), (0, True, False), (1, False, True)]
 
 
 def test_fingers_that_put_the_palm_under_the_table_are_rejected_before_the_ik(tmp_path, capsys):
