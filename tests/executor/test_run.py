@@ -80,7 +80,9 @@ def test_box_stage_files_have_the_cli_formats(box_run):
     plan = json.loads((out / "plan.json").read_text())
     assert reach["schema"] == forces["schema"] == plan["schema"] == 1
     assert reach["reachable"] and reach["grasp_index"] is not None
-    assert reach["fingers_swapped"] is False
+    # The box's grasp 0 puts the palm under the table as planned; swapped, it is reached
+    # before grasp 1 (grasp 1 as planned was executed when every grasp came first).
+    assert reach["grasp_index"] == 0 and reach["fingers_swapped"] is True
     assert reach["tried_swapped"] == [t["fingers_swapped"] for t in reach["tried"]]
     assert forces["status"] == "optimal" and len(forces["fingers"]) == 3
     assert plan["grasps"] and plan["mu"] == 0.5
