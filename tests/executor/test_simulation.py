@@ -53,6 +53,8 @@ def box_grasp():
     hand = default_hand()
     chosen, _ = reach_plan(hand, planned)
     grasp = planned.grasps[chosen.grasp_index]
+    if chosen.fingers_swapped:  # the contacts in the order the fingers reached them
+        grasp = grasp.with_fingers_swapped()
     mass = 0.168
     solution = solve_forces(
         ForceProblem(grasp.points, grasp.normals, 0.5, polyhedron.center_of_mass, mass=mass)
