@@ -49,6 +49,8 @@ class IKOptions:
     """Phase 1 (pad cost, posture cost, damping): pads and posture shape the solution."""
     polishing: tuple[float, float, float] = (3e-4, 1e-4, 1e-7)
     """Phase 2: the same terms much weaker, so that the fingertips land on their targets."""
+    clearance_margin: float = 2e-4
+    """The QP keeps palm and phalanges this much (m) beyond the collision check's clearances."""
     max_iterations: int = 40
     converged_step: float = 2e-6
     """A phase ends when no fingertip moves more than this (m) in a step."""
@@ -202,7 +204,7 @@ def solve_from(
         StepLimit(steps),
         PadLimit(hand.tip_frame_ids, targets.normals, options.pad_limit - options.pad_margin),
     ]
-    clearance = ClearanceLimit(hand, scene)
+    clearance = ClearanceLimit(hand, scene, slack=options.clearance_margin)
     tasks = [tips, pads, posture]
     solvers: dict[bool, StepQP] = {}
     previous = fingertips_from_data(hand, configuration.data).centres

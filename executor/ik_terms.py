@@ -145,13 +145,19 @@ class ClearanceLimit(Limit):
     fingertips, which may touch the table): -J_z dq <= z - c_k. Object: a shape
     within ``activation`` of the object may not approach it below the margin
     along the witness direction u: -u^T J_p dq <= d - margin (a velocity damper).
-    A violated row asks for at most :data:`MAX_CORRECTION` in one step.
+    A violated row asks for at most :data:`MAX_CORRECTION` in one step. Every
+    clearance is raised by ``slack``: with the check's own margins the IK ended
+    with phalanges on the check's boundary, 0.997 or 1.0001 mm from the object
+    as the solver's rounding fell.
     """
 
-    def __init__(self, hand: Hand, scene: Scene | None, activation: float = 0.01) -> None:
+    def __init__(
+        self, hand: Hand, scene: Scene | None, activation: float = 0.01, slack: float = 0.0
+    ) -> None:
         self.hand = hand
         self.scene = scene
         self.activation = activation
+        self.slack = slack
         self.table_points = _table_points(hand)
         self.avoiding = [
             k
@@ -165,7 +171,7 @@ class ClearanceLimit(Limit):
         for frame_id, offset, clearance in self.table_points:
             point = data.oMf[frame_id].act(offset)
             rows.append(-point_jacobian(self.hand, data, frame_id, point)[2])
-            bounds.append(point[2] - clearance)
+            bounds.append(point[2] - clearance - self.slack)
         if self.scene is not None:
             objects = self.hand.collision_model.geometryObjects
             for item in object_distances(self.hand, data, self.scene, self.avoiding):
@@ -179,7 +185,7 @@ class ClearanceLimit(Limit):
                 frame_id = objects[item.geometry].parentFrame
                 jacobian = point_jacobian(self.hand, data, frame_id, item.on_hand)
                 rows.append(-direction @ jacobian)
-                bounds.append(item.distance - OBJECT_MARGIN)
+                bounds.append(item.distance - OBJECT_MARGIN - self.slack)
         return np.array(rows), np.maximum(np.array(bounds), -MAX_CORRECTION)
 
 

@@ -421,16 +421,17 @@ def test_plan_text_numbers_the_grasps_from_0_as_the_json_and_reach_do(capsys):
     assert "sets pass the orientation test of §3.1" in out
 
 
-def _hexagonal_prism(path: Path, radius: float = 0.03, height: float = 0.06) -> Path:
-    """An OBJ hexagonal prism on z = 0, a vertex on +x, faces wound outwards."""
-    angles = np.arange(6) * np.pi / 3
+def _prism(path: Path, sides: int, height: float, radius: float = 0.03) -> Path:
+    """An OBJ regular prism on z = 0, a vertex on +x, faces wound outwards."""
+    angles = np.arange(sides) * 2 * np.pi / sides
     ring = [(radius * np.cos(a), radius * np.sin(a)) for a in angles]
+    n = sides
     lines = [f"v {x:.17g} {y:.17g} {z:g}" for z in (0.0, height) for x, y in ring]
-    lines += [f"f 1 {i + 2} {i + 1}" for i in range(1, 5)]  # bottom, facing down
-    lines += [f"f 7 {i + 7} {i + 8}" for i in range(1, 5)]  # top, facing up
-    for i in range(6):
-        j = (i + 1) % 6
-        lines += [f"f {i + 1} {j + 1} {j + 7}", f"f {i + 1} {j + 7} {i + 7}"]
+    lines += [f"f 1 {i + 2} {i + 1}" for i in range(1, n - 1)]  # bottom, facing down
+    lines += [f"f {n + 1} {n + i + 1} {n + i + 2}" for i in range(1, n - 1)]  # top, facing up
+    for i in range(n):
+        j = (i + 1) % n
+        lines += [f"f {i + 1} {j + 1} {j + n + 1}", f"f {i + 1} {j + n + 1} {i + n + 1}"]
     path.write_text("\n".join(lines) + "\n")
     return path
 
@@ -443,7 +444,7 @@ def test_a_turn_about_the_vertical_does_not_change_reachability(tmp_path, capsys
     tip frame's rotation relative to the world axes: grasp 0 of this prism was
     reachable at yaw 0 and "contact off the pad: finger 1 108 deg" at 0.25.
     """
-    mesh = _hexagonal_prism(tmp_path / "hexprism.obj")
+    mesh = _prism(tmp_path / "hexprism.obj", 6, 0.06)
     half = 0.03 * np.sqrt(3) / 2
     side = (np.cos(np.pi / 6), np.sin(np.pi / 6))
     points = [
@@ -463,3 +464,27 @@ def test_a_turn_about_the_vertical_does_not_change_reachability(tmp_path, capsys
     np.testing.assert_allclose(
         reports[1]["report"]["pad_angles_deg"], reports[0]["report"]["pad_angles_deg"], atol=1e-6
     )
+
+
+@pytest.mark.parametrize("yaw", [0.7, -2.1])
+def test_a_turn_about_the_vertical_does_not_move_a_phalanx_across_its_clearance(
+    tmp_path, capsys, yaw
+):
+    """The IK kept the phalanges exactly at the check's 1 mm object clearance, so OSQP's
+    inexact steps decided the verdict: an octagonal prism's grasp 0 failed with
+    "f1_distal vs object (0.997 mm)" at yaw 0 and passed at -2.1. The IK keeps
+    IKOptions.clearance_margin more; the pads still differ by OSQP's inexactness."""
+    mesh = _prism(tmp_path / "octprism.obj", 8, 0.05)
+    apothem = 0.03 * np.cos(np.pi / 8)
+    side = np.array([np.cos(np.radians(202.5)), np.sin(np.radians(202.5)), 0.0])
+    points = [list(apothem * side + [0, 0, 0.025]), [0.0, 0.0, 0.05]]
+    points.append(list(-apothem * side + [0, 0, 0.025]))
+    normals = [list(-side), [0.0, 0.0, -1.0], list(side)]
+    path = write_plan(tmp_path, "plan.json", plan_document(mesh, [(points, normals)]))
+    docs = []
+    for turn in (0.0, yaw):
+        code, doc = _reach(capsys, path, "--object-pose", "0", "0", "0", "0", "0", str(turn))
+        assert code == 0 and doc["grasp_index"] == 0 and not doc["fingers_swapped"]
+        docs.append(doc)
+    pads = [[f["pad_angle_deg"] for f in doc["fingers"]] for doc in docs]
+    np.testing.assert_allclose(pads[1], pads[0], atol=1.0)
