@@ -26,12 +26,12 @@ import numpy as np
 import pink
 import pinocchio as pin
 from pink.limits import ConfigurationLimit
-from pink.tasks import FrameTask, PostureTask
+from pink.tasks import PostureTask
 
-from executor.hand import TIP_FRAMES, Hand
+from executor.hand import Hand
 from executor.hand_collision import Collision, Scene, find_collisions
 from executor.ik_qp import StepQP, StepQPError
-from executor.ik_terms import ClearanceLimit, PadLimit, PadTask, StepLimit
+from executor.ik_terms import ClearanceLimit, PadLimit, PadTask, StepLimit, TipTask
 from executor.kinematics import fingertips, fingertips_from_data
 
 
@@ -49,6 +49,8 @@ class IKOptions:
     """Phase 1 (pad cost, posture cost, damping): pads and posture shape the solution."""
     polishing: tuple[float, float, float] = (3e-4, 1e-4, 1e-7)
     """Phase 2: the same terms much weaker, so that the fingertips land on their targets."""
+    clearance_margin: float = 2e-4
+    """The QP keeps palm and phalanges this much (m) beyond the collision check's clearances."""
     max_iterations: int = 40
     converged_step: float = 2e-6
     """A phase ends when no fingertip moves more than this (m) in a step."""
@@ -190,11 +192,7 @@ def solve_from(
     """Iterate pink's differential IK from one start configuration."""
     model = hand.model
     configuration = pink.Configuration(model, model.createData(), q_start)
-    tip_tasks = []
-    for frame, centre in zip(TIP_FRAMES, targets.centres, strict=True):
-        task = FrameTask(frame, position_cost=1.0, orientation_cost=0.0, lm_damping=1e-3)
-        task.set_target(pin.SE3(np.eye(3), centre))
-        tip_tasks.append(task)
+    tips = TipTask(hand, targets.centres)
     posture = PostureTask(cost=options.shaping[1])
     posture.set_target(hand.configuration(pin.SE3.Identity()))
     pads = PadTask(hand.tip_frame_ids, targets.normals, options.shaping[0])
@@ -206,8 +204,8 @@ def solve_from(
         StepLimit(steps),
         PadLimit(hand.tip_frame_ids, targets.normals, options.pad_limit - options.pad_margin),
     ]
-    clearance = ClearanceLimit(hand, scene)
-    tasks = [*tip_tasks, pads, posture]
+    clearance = ClearanceLimit(hand, scene, slack=options.clearance_margin)
+    tasks = [tips, pads, posture]
     solvers: dict[bool, StepQP] = {}
     previous = fingertips_from_data(hand, configuration.data).centres
     converged, failures, iteration, polishing = False, 0, 0, False

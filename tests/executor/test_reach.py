@@ -70,12 +70,16 @@ def test_grasp_wider_than_the_hand_is_unreachable_with_that_reason(tmp_path, cap
 def test_grasps_are_tried_in_rank_order_and_the_first_reachable_is_reported(tmp_path, capsys):
     # (a 60 cm wide grasp of the 5 cm cube was the first one: contacts off the mesh are
     # bad input now, plan_mesh.check_contacts)
-    points, normals = GRASPS["cube.stl"][0]
-    mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
-    document = plan_document(OBJECTS / "cube.stl", [mirrored, GRASPS["cube.stl"][0]])
+    # Grasp 0 has two fingertips 12 mm apart: unreachable in either finger order.
+    close = (
+        [[0.025, -0.006, 0.03], [0.025, 0.006, 0.03], [-0.025, 0.0, 0.03]],
+        [[-1, 0, 0], [-1, 0, 0], [1, 0, 0]],
+    )
+    document = plan_document(OBJECTS / "cube.stl", [close, GRASPS["cube.stl"][0]])
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
-    assert code == 0 and doc["grasp_index"] == 1
-    assert [t["reachable"] for t in doc["tried"]] == [False, True]
+    assert code == 0 and doc["grasp_index"] == 1 and not doc["fingers_swapped"]
+    tried = [(t["grasp_index"], t["fingers_swapped"], t["reachable"]) for t in doc["tried"]]
+    assert tried == [(0, False, False), (0, True, False), (1, False, True)]
 
 
 def test_fingers_that_put_the_palm_under_the_table_are_rejected_before_the_ik(tmp_path, capsys):
@@ -90,7 +94,12 @@ def test_fingers_that_put_the_palm_under_the_table_are_rejected_before_the_ik(tm
     mirrored = ([points[1], points[0], points[2]], [normals[1], normals[0], normals[2]])
     document = plan_document(OBJECTS / "box.obj", [mirrored, GRASPS["box.obj"][0]])
     code, doc = _reach(capsys, write_plan(tmp_path, "plan.json", document))
-    assert code == 0 and doc["grasp_index"] == 1
+    # Grasp 0 swapped is the box's grasp: tried before grasp 1 (executor.reach.candidates).
+    assert code == 0 and doc["grasp_index"] == 0 and doc["fingers_swapped"]
+    assert [(t["grasp_index"], t["fingers_swapped"]) for t in doc["tried"]] == [
+        (0, False),
+        (0, True),
+    ]
     first = doc["tried"][0]
     assert first["reason"].startswith("palm under the table: fingers 1 and 2 in this order")
     assert first["report"]["iterations"] == 0
@@ -197,6 +206,13 @@ def test_a_cube_too_small_for_the_fingertips_is_unreachable_before_any_ik(tmp_pa
             lambda d: d["grasps"][0]["contacts"][0].update(normal=[-5, 0, 0]),
             "grasps[0]: the normal of finger 1 has length 5; a unit vector (within 0.001)",
         ),
+        # reach answered plans that check and forces refuse (exit 0)
+        (
+            lambda d: d["object"].update(center_of_mass=[0.0, float("nan"), 0.0]),
+            "plan.json: the centre of mass must be finite numbers",
+        ),
+        (lambda d: d.update(mu=0), "plan.json: mu must be a positive number up to 1000, got 0"),
+        (lambda d: d.update(mu="0.5"), "'mu' must be a number"),
         # A null source was looked up as the file "None".
         (lambda d: d["object"].update(source=None), "object.source must be a mesh file name"),
         (lambda d: d.update(grasps={"a": 1}), "grasps must be a list of objects"),
@@ -382,12 +398,19 @@ def test_reach_reloads_the_mesh_with_the_plans_angle_tolerance(tmp_path, capsys)
     assert plan.angle_tolerance == pytest.approx(math.radians(1.0))
 
 
-def test_text_output_says_why_nothing_is_reachable(tmp_path, capsys):
-    # Only the empty table header was printed, exit 1; the reason was in --json alone.
+def test_a_plan_without_a_grasp_is_told_as_check_and_forces_tell_it(tmp_path, capsys):
+    # An empty table header, then "unreachable: no grasp in the plan" without the plan's reason.
     document = plan_document(OBJECTS / "box.obj", [])
-    code = main(["reach", str(write_plan(tmp_path, "plan.json", document))])
-    assert code == 1
-    assert capsys.readouterr().out.rstrip().endswith("unreachable: no grasp in the plan")
+    document["reason"] = "no set of faces allows a force-closure grasp with mu = 0.3"
+    document["object"]["center_of_mass"] = [0.0, 0.0, 0.02]  # check reads it
+    path = write_plan(tmp_path, "plan.json", document)
+    expected = f"the plan has no grasp ({document['reason']})"
+    assert main(["reach", str(path)]) == 1
+    assert capsys.readouterr().out == f"no grasp: {expected}\n"
+    code, doc = _reach(capsys, path)
+    assert code == 1 and doc["reason"] == expected and doc["tried"] == []
+    assert main(["check", str(path)]) == 1
+    assert capsys.readouterr().out == f"no grasp: {expected}\n"
 
 
 def test_plan_text_numbers_the_grasps_from_0_as_the_json_and_reach_do(capsys):
@@ -396,3 +419,72 @@ def test_plan_text_numbers_the_grasps_from_0_as_the_json_and_reach_do(capsys):
     out = capsys.readouterr().out
     assert "\ngrasp 0: faces" in out and "\ngrasp 1: faces" in out and "grasp 2:" not in out
     assert "sets pass the orientation test of §3.1" in out
+
+
+def _prism(path: Path, sides: int, height: float, radius: float = 0.03) -> Path:
+    """An OBJ regular prism on z = 0, a vertex on +x, faces wound outwards."""
+    angles = np.arange(sides) * 2 * np.pi / sides
+    ring = [(radius * np.cos(a), radius * np.sin(a)) for a in angles]
+    n = sides
+    lines = [f"v {x:.17g} {y:.17g} {z:g}" for z in (0.0, height) for x, y in ring]
+    lines += [f"f 1 {i + 2} {i + 1}" for i in range(1, n - 1)]  # bottom, facing down
+    lines += [f"f {n + 1} {n + i + 1} {n + i + 2}" for i in range(1, n - 1)]  # top, facing up
+    for i in range(n):
+        j = (i + 1) % n
+        lines += [f"f {i + 1} {j + 1} {j + n + 1}", f"f {i + 1} {j + n + 1} {i + n + 1}"]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("yaw", [0.25, 0.5, 1.0, 2.0, -1.0])
+def test_a_turn_about_the_vertical_does_not_change_reachability(tmp_path, capsys, yaw):
+    """The table is unchanged and the wrist free, so the IK turns with the object.
+
+    The fingertip task was pink's FrameTask, whose position error depends on the
+    tip frame's rotation relative to the world axes: grasp 0 of this prism was
+    reachable at yaw 0 and "contact off the pad: finger 1 108 deg" at 0.25.
+    """
+    mesh = _prism(tmp_path / "hexprism.obj", 6, 0.06)
+    half = 0.03 * np.sqrt(3) / 2
+    side = (np.cos(np.pi / 6), np.sin(np.pi / 6))
+    points = [
+        [half * side[0], half * side[1], 0.03],
+        [-half * side[0], half * side[1], 0.03],
+        [0.0, -half, 0.03],
+    ]
+    normals = [[-side[0], -side[1], 0.0], [side[0], -side[1], 0.0], [0.0, 1.0, 0.0]]
+    path = write_plan(tmp_path, "plan.json", plan_document(mesh, [(points, normals)]))
+    reports = []
+    for turn in (0.0, yaw):
+        code, doc = _reach(capsys, path, "--object-pose", "0", "0", "0", "0", "0", str(turn))
+        reports.append(doc["tried"][0])
+    assert code == 0 and reports[0]["reachable"] and reports[1]["reachable"]
+    for report in reports:
+        assert report["reason"] is None and not report["fingers_swapped"]
+    np.testing.assert_allclose(
+        reports[1]["report"]["pad_angles_deg"], reports[0]["report"]["pad_angles_deg"], atol=1e-6
+    )
+
+
+@pytest.mark.parametrize("yaw", [0.7, -2.1])
+def test_a_turn_about_the_vertical_does_not_move_a_phalanx_across_its_clearance(
+    tmp_path, capsys, yaw
+):
+    """The IK kept the phalanges exactly at the check's 1 mm object clearance, so OSQP's
+    inexact steps decided the verdict: an octagonal prism's grasp 0 failed with
+    "f1_distal vs object (0.997 mm)" at yaw 0 and passed at -2.1. The IK keeps
+    IKOptions.clearance_margin more; the pads still differ by OSQP's inexactness."""
+    mesh = _prism(tmp_path / "octprism.obj", 8, 0.05)
+    apothem = 0.03 * np.cos(np.pi / 8)
+    side = np.array([np.cos(np.radians(202.5)), np.sin(np.radians(202.5)), 0.0])
+    points = [list(apothem * side + [0, 0, 0.025]), [0.0, 0.0, 0.05]]
+    points.append(list(-apothem * side + [0, 0, 0.025]))
+    normals = [list(-side), [0.0, 0.0, -1.0], list(side)]
+    path = write_plan(tmp_path, "plan.json", plan_document(mesh, [(points, normals)]))
+    docs = []
+    for turn in (0.0, yaw):
+        code, doc = _reach(capsys, path, "--object-pose", "0", "0", "0", "0", "0", str(turn))
+        assert code == 0 and doc["grasp_index"] == 0 and not doc["fingers_swapped"]
+        docs.append(doc)
+    pads = [[f["pad_angle_deg"] for f in doc["fingers"]] for doc in docs]
+    np.testing.assert_allclose(pads[1], pads[0], atol=1.0)

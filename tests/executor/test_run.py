@@ -80,7 +80,9 @@ def test_box_stage_files_have_the_cli_formats(box_run):
     plan = json.loads((out / "plan.json").read_text())
     assert reach["schema"] == forces["schema"] == plan["schema"] == 1
     assert reach["reachable"] and reach["grasp_index"] is not None
-    assert reach["fingers_swapped"] is False
+    # The box's grasp 0 puts the palm under the table as planned; swapped, it is reached
+    # before grasp 1 (grasp 1 as planned was executed when every grasp came first).
+    assert reach["grasp_index"] == 0 and reach["fingers_swapped"] is True
     assert reach["tried_swapped"] == [t["fingers_swapped"] for t in reach["tried"]]
     assert forces["status"] == "optimal" and len(forces["fingers"]) == 3
     assert plan["grasps"] and plan["mu"] == 0.5
@@ -168,9 +170,9 @@ def test_a_grasp_without_a_clear_approach_is_rejected_at_reach():
     first = tried[0]
     assert not first.fingers_swapped
     assert first.reason.startswith("no clear approach: finger 1 retracts only")
-    assert [r.fingers_swapped for r in tried] == [False] * (len(tried) // 2) + [True] * (
-        len(tried) // 2
-    )
+    # Each grasp as planned, then swapped, before the next grasp.
+    assert [r.fingers_swapped for r in tried] == [False, True] * (len(tried) // 2)
+    assert [r.grasp_index for r in tried] == [k for k in range(len(tried) // 2) for _ in "ab"]
 
 
 def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
