@@ -25,7 +25,7 @@ def _short(tmp_path: Path, mesh: str, extra: str = "", execution: str = "") -> P
     return path
 
 
-PUSH = "disturbances = [{force = [-0.8, 0, 0], start = 0.05, duration = 0.15}]\n"
+PUSH = "disturbances = [{force = [0.8, 0, 0], start = 0.05, duration = 0.15}]\n"
 """The shipped box scenario's lateral push (half its squeeze capacity), shortened."""
 
 
