@@ -11,6 +11,8 @@ containment in their steps 3-4 (:mod:`fcgrasp.double_parallel`).
 
 from __future__ import annotations
 
+import shapely
+
 from fcgrasp import convex, planar
 from fcgrasp.frames import PlaneFrame, project_face, project_pieces, thumb_plane
 from fcgrasp.polyhedron import Face
@@ -59,7 +61,8 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) ->
     area = sum(convex.area(piece) for piece in inner)
     if area <= max(tol.area, TIE * faces[indices[0]].area):
         segment, region = (project_face(faces[i], frame, tol.area) for i in indices)
-        along_border = segment.difference(region.boundary.buffer(tol.tie)).is_empty
+        segment = shapely.make_valid(segment)  # a polygon collapsed to a sliver is invalid
+        along_border = region.boundary.buffer(tol.tie).covers(segment)
         return planar.region_inside(segment, region, tol.area) and not along_border
     overlap = sum(
         convex.area(convex.intersect(piece, other))

@@ -366,3 +366,14 @@ def test_accepted_sets_admit_force_closure_contacts(seed, count, mu):
     assert sum(witnessed) >= 0.75 * len(witnessed), [
         s.ids for s, ok in zip(eligible, witnessed, strict=True) if not ok
     ]
+
+
+def test_a_face_collapsed_to_a_sliver_by_float32_does_not_break_the_nesting_test():
+    # The L extrusion turned 50 deg about (1, 2, 0.5), as an STL (float32): a face seen
+    # edge-on projects to an invalid sliver polygon, and shapely's difference raised a
+    # TopologyException (a traceback, exit 3) from the nesting test.
+    mesh = trimesh.load(CUBE.parent / "l_extrusion.obj", force="mesh", process=False)
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(np.radians(50), [1, 2, 0.5]))
+    solid = polyhedron_from_arrays(mesh.vertices.astype(np.float32), mesh.faces, "l.stl")
+    stages = table(select_face_sets(solid, 0.5))
+    assert stages[(1, 3, 5)] == ("double-opposite-parallel", "accepted")
