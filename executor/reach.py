@@ -23,8 +23,9 @@ palm on the other side. Last, a grasp whose targets force a fingertip collision
 (:func:`executor.hand_collision.forced_collisions`: a fingertip target less than
 r - 0.5 mm above the table, or two closer than 2r - 1 mm) is rejected: no
 configuration within the tolerance of those targets passes rule 3, so the IK
-could only spend its 5 x 40 iterations on it (20-50 s for the shipped cube at
-0.3 scale, whose side contacts are 7.5 mm up).
+could only spend its 5 starts on it (321 iterations, 3 s, for the shipped cube
+at 0.3 scale, whose side contacts are 7.5 mm up; 1200, 25-52 s, before the
+world-axis fingertip task).
 """
 
 from __future__ import annotations

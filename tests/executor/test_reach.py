@@ -135,7 +135,7 @@ def test_fingers_too_close_together_collide_and_are_unreachable(tmp_path, capsys
 def test_a_cube_too_small_for_the_fingertips_is_unreachable_before_any_ik(tmp_path, capsys):
     """The shipped cube at a third of its size (15 mm): a side contact is 7.5 mm above the
     table, so a 10 mm fingertip on it is below the table whatever the IK does. Every
-    candidate is rejected before the IK; the IK spent 1200 iterations (20-50 s) on them."""
+    candidate is rejected before the IK; the IK spent 321 iterations (3 s) on them."""
     from executor.cli.output import to_jsonable
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
