@@ -57,6 +57,7 @@ from fcgrasp.limits import check_mu, normal_lengths
 
 if TYPE_CHECKING:
     from fcgrasp.planner import Plan as PlannerPlan
+    from fcgrasp.polyhedron import Polyhedron
 
 
 @dataclass(frozen=True)
@@ -354,8 +355,14 @@ def assess(
     )
 
 
-def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Scene]:
+def scene_for(
+    plan: Plan, pose_values: list[float] | None, polyhedron: Polyhedron | None = None
+) -> tuple[pin.SE3, Scene]:
     """The object's world pose and collision scene for a plan.
+
+    ``polyhedron`` is the plan's mesh when the caller has loaded it already (``fcgrasp
+    run``, at the plan's scale and angle tolerance); otherwise it is loaded from
+    ``plan.source``.
 
     Without ``pose_values`` the object rests on the plan's support faces
     (:func:`executor.plan_mesh.resting_on_support`). Every support face id is checked against the
@@ -367,10 +374,12 @@ def scene_for(plan: Plan, pose_values: list[float] | None) -> tuple[pin.SE3, Sce
     from executor.plan_mesh import check_contacts, resting_on_support
     from fcgrasp.loading import load_polyhedron
 
-    try:
+    if polyhedron is None:
         polyhedron = load_polyhedron(
             plan.source, scale=plan.scale, angle_tolerance=plan.angle_tolerance
-        ).with_support_faces(plan.support_faces)
+        )
+    try:
+        polyhedron = polyhedron.with_support_faces(plan.support_faces)
     except InputError as error:  # a support face id the mesh does not have
         raise InputError(f"plan ({plan.source}): {error}") from None
     check_contacts(polyhedron, plan.grasps, plan.name, plan.scale)

@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import time
-import warnings
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -25,7 +23,7 @@ import pinocchio as pin
 from executor.json_output import SCHEMA, to_jsonable
 from executor.object_pose import TABLE_TOLERANCE
 from executor.scenario import Scenario, check_mass
-from fcgrasp.errors import FcgraspError, FcgraspWarning, InputError
+from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.output_dir import make_output_dir
 
 EXIT_HELD, EXIT_NEGATIVE = 0, 1
@@ -159,24 +157,15 @@ def clear_run_files(out: Path) -> None:
             ) from None
 
 
-@contextmanager
-def _told_once(source: str):
-    """Silence the warnings about the mesh file ``source`` (they begin "``source``: ").
-
-    Reach loads the mesh again from its file, and its defects ("fixed inconsistent
-    triangle winding") were printed a second time; the run's own load told them.
-    """
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=re.escape(f"{source}: "), category=FcgraspWarning)
-        yield
-
-
 def _pose_values(pose: np.ndarray) -> list[float]:
     return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
 
 
-def reach_and_approach(hand, plan, pose_values, settings=None):
+def reach_and_approach(hand, plan, pose_values, settings=None, polyhedron=None):
     """The first reachable grasp of :func:`executor.reach.candidates` that can be approached.
+
+    ``polyhedron``: the plan's mesh as the run loaded it, so reach does not load it (and
+    warn of its defects) again.
 
     With ``settings`` (SimSettings) a reachable grasp must also be approachable:
     every finger can open at least ``settings.approach_gap`` out of its contact
@@ -188,7 +177,7 @@ def reach_and_approach(hand, plan, pose_values, settings=None):
     from executor.approach import retract
     from executor.reach import assess, candidates, scene_for
 
-    pose, scene = scene_for(plan, pose_values)
+    pose, scene = scene_for(plan, pose_values, polyhedron)
     tried = []
     for grasp in candidates(plan):
         report = assess(hand, grasp, pose, scene)
@@ -260,10 +249,10 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         return finish(f"no grasp: {planned.reason}", "plan")
 
     t = time.perf_counter()
-    with _told_once(polyhedron.source):
-        chosen, tried, grasp, approach = reach_and_approach(
-            hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
-        )
+    chosen, tried, grasp, approach = reach_and_approach(
+        hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings,
+        polyhedron,
+    )  # fmt: skip
     reach_doc = reach_document(hand, chosen, tried, pin.SE3(pose[:3, :3], pose[:3, 3]))
     reach_doc["tried_swapped"] = [r.fingers_swapped for r in tried]  # schema 1 readers
     reach_doc["approach"] = None if approach is None else approach.as_dict()
