@@ -16,6 +16,7 @@ import trimesh
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from fcgrasp.patches import is_sliver, spread
 from fcgrasp.polyhedron import Face
 
 DEFAULT_ANGLE_TOLERANCE = np.radians(0.01)
@@ -185,3 +186,60 @@ def _drop_collinear(loop: np.ndarray, tolerance: float = 1e-9) -> np.ndarray:
     scale = np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
     keep = cross > tolerance * np.maximum(scale, 1e-300)
     return loop[keep] if keep.sum() >= 3 else loop
+
+
+def build_patch_faces(
+    mesh: trimesh.Trimesh, face_labels: np.ndarray, patch_labels: np.ndarray
+) -> tuple[Face, ...]:
+    """The faces of patch-labelled triangles: exact faces as :func:`build_faces` makes them,
+    patches of several exact faces (or with slivers) as planar polygons (:func:`patch_face`).
+    """
+    faces = list(build_faces(mesh, patch_labels))
+    exact_per_patch = np.zeros(len(faces), dtype=int)
+    pairs = np.unique(np.stack([patch_labels, face_labels], axis=1), axis=0)
+    np.add.at(exact_per_patch, pairs[:, 0], 1)
+    sliver = is_sliver(mesh)
+    has_sliver = np.bincount(patch_labels, weights=sliver, minlength=len(faces)) > 0
+    triangles = np.asarray(mesh.triangles).view(np.ndarray)
+    normals = np.asarray(mesh.face_normals)
+    for face_id in np.flatnonzero((exact_per_patch > 1) | has_sliver).tolist():
+        members = np.flatnonzero(patch_labels == face_id)
+        solid = members[~sliver[members]]
+        faces[face_id] = patch_face(face_id, triangles[members], normals[solid], faces[face_id])
+    return tuple(faces)
+
+
+def patch_face(face_id: int, triangles: np.ndarray, normals: np.ndarray, exact: Face) -> Face:
+    """A planar patch: the plane of its mean normal through its centroid, and the union of
+    its triangles projected on that plane as its polygon (valid however the patch bends).
+
+    ``exact`` is :func:`build_faces`'s face of the same triangles, which gives the
+    area-weighted normal and centroid.
+    """
+    from shapely.geometry import Polygon as ShapelyPolygon
+    from shapely.ops import unary_union
+
+    probe = Face(face_id, exact.vertices, (), exact.normal, 0.0, exact.centroid, 0.0, triangles)
+    flat = [ShapelyPolygon(probe.to_2d(corners)) for corners in triangles]
+    region = unary_union([p for p in flat if p.area > 0]).buffer(0)
+    if region.geom_type == "MultiPolygon":
+        region = max(region.geoms, key=lambda part: part.area)
+    to_3d = probe.affine
+
+    def lift(ring) -> np.ndarray:
+        points = np.asarray(ring.coords)[:-1]
+        return (to_3d @ np.column_stack([points, np.ones(len(points))]).T).T
+
+    outer = region.exterior if region.exterior.is_ccw else region.exterior.reverse()
+    holes = tuple(lift(ring if not ring.is_ccw else ring.reverse()) for ring in region.interiors)
+    return Face(
+        id=face_id,
+        vertices=lift(outer),
+        holes=holes,
+        normal=exact.normal,
+        area=float(region.area),
+        centroid=exact.centroid,
+        offset=exact.offset,
+        triangles=triangles,
+        spread=spread(-normals, exact.normal),
+    )

@@ -9,6 +9,7 @@ format's normal reading, not a defect, and is not reported.
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from pathlib import Path
 
@@ -16,10 +17,18 @@ import numpy as np
 import trimesh
 
 from fcgrasp.errors import FcgraspWarning, InputError, MeshError
-from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_faces, group_faces
+from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_patch_faces, group_faces
 from fcgrasp.limits import real_number
+from fcgrasp.patches import (
+    AUTO_PATCH_FACES,
+    DEFAULT_PATCH_ANGLE,
+    DEFAULT_PATCH_FLATNESS,
+    merge_patches,
+)
+from fcgrasp.pieces import join_pieces
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.support import table_support_faces
+from fcgrasp.urdf import read_urdf
 
 FORMATS = ("stl", "obj", "ply", "off")
 
@@ -42,23 +51,92 @@ def load_polyhedron(
     path: str | Path,
     scale: float = 1.0,
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE,
+    patch_angle: float | None = None,
+    patch_distance: float | None = None,
 ) -> Polyhedron:
-    """Read an STL, OBJ, PLY or OFF file; ``scale`` converts its units to metres."""
+    """Read an STL, OBJ, PLY or OFF file, or an object URDF; ``scale`` converts to metres.
+
+    A URDF gives its collision mesh (else its visual mesh) with the mesh's scale
+    and origin, and its ``<inertial>`` origin as the centre of mass
+    (:mod:`fcgrasp.urdf`); ``scale`` multiplies the URDF's own. ``patch_angle`` δ
+    and ``patch_distance`` h (metres; None: :data:`DEFAULT_PATCH_FLATNESS` of the
+    size) merge a tessellated surface into planar patches (:mod:`fcgrasp.patches`);
+    ``patch_angle=None`` merges with :data:`DEFAULT_PATCH_ANGLE` only a mesh of more
+    than :data:`~fcgrasp.patches.AUTO_PATCH_FACES` exact faces.
+    """
+    path = _existing_file(path)
+    file_type = path.suffix.lower().lstrip(".")
+    if file_type == "urdf":
+        return _load_urdf(path, scale, angle_tolerance, patch_angle, patch_distance)
+    if file_type not in FORMATS:
+        raise MeshError(
+            f"{path}: unknown mesh format {path.suffix or '(none)'!r}; "
+            f"expected one of {', '.join('.' + f for f in (*FORMATS, 'urdf'))}"
+        )
+    vertices, triangles = _read_mesh(path, file_type)
+    return polyhedron_from_arrays(
+        vertices,
+        triangles,
+        source=str(path),
+        scale=scale,
+        angle_tolerance=angle_tolerance,
+        report_duplicates=file_type != "stl",
+        patch_angle=patch_angle,
+        patch_distance=patch_distance,
+    )
+
+
+def _existing_file(path) -> Path:
+    """The path of a non-empty file, else :class:`MeshError` (or :class:`InputError`)."""
     if not isinstance(path, (str, Path)):
         raise InputError(f"the mesh path must be a string or a Path, got {path!r}")
     path = Path(path)
     if path.is_dir():  # first: a directory "meshes" had an "unknown mesh format '(none)'"
         raise MeshError(f"{path}: is a directory, not a mesh file")
-    file_type = path.suffix.lower().lstrip(".")
-    if file_type not in FORMATS:
-        raise MeshError(
-            f"{path}: unknown mesh format {path.suffix or '(none)'!r}; "
-            f"expected one of {', '.join('.' + f for f in FORMATS)}"
-        )
     if not path.is_file():
         raise MeshError(f"{path}: no such file")
     if path.stat().st_size == 0:
         raise MeshError(f"{path}: the file is empty")
+    return path
+
+
+def _load_urdf(path: Path, scale, angle_tolerance, patch_angle, patch_distance) -> Polyhedron:
+    """The polyhedron of an object URDF's mesh, in the link frame, its centre of mass the
+    URDF's (the one a simulator of the URDF uses)."""
+    urdf = read_urdf(path)
+    file_type = urdf.mesh.suffix.lower().lstrip(".")
+    if file_type not in FORMATS:
+        raise MeshError(
+            f"{path}: its mesh {urdf.mesh.name} has an unknown format; "
+            f"expected one of {', '.join('.' + f for f in FORMATS)}"
+        )
+    vertices, triangles = _read_mesh(_existing_file(urdf.mesh), file_type)
+    if np.linalg.det(urdf.transform[:3, :3]) < 0:  # a mirroring scale turns the winding
+        triangles = triangles[:, ::-1]
+    placed = vertices @ urdf.transform[:3, :3].T + urdf.transform[:3, 3]
+    polyhedron = polyhedron_from_arrays(
+        placed,
+        triangles,
+        source=str(path),
+        scale=scale,
+        angle_tolerance=angle_tolerance,
+        report_duplicates=False,
+        patch_angle=patch_angle,
+        patch_distance=patch_distance,
+    )
+    if urdf.center_of_mass is None:
+        return polyhedron
+    center = urdf.center_of_mass * real_number(scale, "scale")
+    if not polyhedron.mesh.contains([center])[0]:
+        raise MeshError(
+            f"{path}: the <inertial> origin {np.round(center, 6).tolist()} m lies outside the "
+            "mesh; the centre of mass must lie inside the object"
+        )
+    return dataclasses.replace(polyhedron, center_of_mass=center)
+
+
+def _read_mesh(path: Path, file_type: str) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and triangles of a mesh file, every part of a scene concatenated."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -70,14 +148,7 @@ def load_polyhedron(
         loaded = trimesh.util.concatenate(geometries) if geometries else trimesh.Trimesh()
     vertices = np.asarray(getattr(loaded, "vertices", np.empty((0, 3))), dtype=float)
     triangles = np.asarray(getattr(loaded, "faces", np.empty((0, 3))), dtype=np.int64)
-    return polyhedron_from_arrays(
-        vertices,
-        triangles,
-        source=str(path),
-        scale=scale,
-        angle_tolerance=angle_tolerance,
-        report_duplicates=file_type != "stl",
-    )
+    return vertices, triangles
 
 
 def polyhedron_from_arrays(
@@ -87,14 +158,25 @@ def polyhedron_from_arrays(
     scale: float = 1.0,
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE,
     report_duplicates: bool = True,
+    patch_angle: float | None = None,
+    patch_distance: float | None = None,
 ) -> Polyhedron:
-    """Validate a triangle mesh and build its polyhedron model."""
+    """Validate a triangle mesh and build its polyhedron model.
+
+    A mesh of closed pieces that overlap or touch is joined into one solid first
+    (:mod:`fcgrasp.pieces`); the slivers a union leaves join their neighbours'
+    faces. ``patch_angle`` and ``patch_distance``: see :func:`load_polyhedron`.
+    """
     scale = real_number(scale, "scale")
     if not (np.isfinite(scale) and scale > 0):
         raise InputError(f"scale must be a positive number, got {scale}")
     angle_tolerance = real_number(angle_tolerance, "angle tolerance")
     if not (np.isfinite(angle_tolerance) and 0 <= angle_tolerance < np.pi / 2):
         raise InputError(f"angle tolerance must be in [0, pi/2) radians, got {angle_tolerance}")
+    if patch_angle is not None:
+        patch_angle = real_number(patch_angle, "patch angle")
+        if not (np.isfinite(patch_angle) and 0 <= patch_angle < np.pi / 4):
+            raise InputError(f"patch angle must be in [0, pi/4) radians, got {patch_angle}")
     vertices = _rows_of_three(vertices, source, "vertices") * scale
     triangles = _rows_of_three(triangles, source, "triangles", integral=True)
     if len(triangles) == 0 or len(vertices) == 0:
@@ -123,12 +205,18 @@ def polyhedron_from_arrays(
             stacklevel=2,
         )
     _check_triangles(mesh, source, size)
-    _check_closed_and_connected(mesh, source)
+    pieces = 1
+    if not _one_closed_body(mesh, source):
+        mesh, pieces = join_pieces(mesh, source)
     _orient(mesh, source)
 
+    distance = _patch_distance(patch_distance, size)
     labels = group_faces(mesh, angle_tolerance)
-    faces = build_faces(mesh, labels)
-    _warn_bent_faces(faces, labels, mesh, source, size, angle_tolerance)
+    if patch_angle is None:
+        patch_angle = DEFAULT_PATCH_ANGLE if labels.max() + 1 > AUTO_PATCH_FACES else 0.0
+    patch_labels = merge_patches(mesh, labels, patch_angle, distance)
+    faces = build_patch_faces(mesh, labels, patch_labels)
+    _warn_bent_faces(faces, patch_labels, mesh, source, size, angle_tolerance)
     vertices = np.array(mesh.vertices)
     return Polyhedron(
         source=source,
@@ -139,7 +227,20 @@ def polyhedron_from_arrays(
         volume=float(mesh.volume),
         support_faces=table_support_faces(faces, vertices, angle_tolerance),
         angle_tolerance=float(angle_tolerance),
+        patch_angle=float(patch_angle),
+        patch_distance=distance,
+        pieces=pieces,
     )
+
+
+def _patch_distance(patch_distance, size: float) -> float:
+    """h in metres: the given one, else :data:`DEFAULT_PATCH_FLATNESS` of the size."""
+    if patch_distance is None:
+        return DEFAULT_PATCH_FLATNESS * size
+    patch_distance = real_number(patch_distance, "patch distance")
+    if not (np.isfinite(patch_distance) and patch_distance >= 0):
+        raise InputError(f"patch distance must be >= 0 metres, got {patch_distance}")
+    return float(patch_distance)
 
 
 def _rows_of_three(values, source: str, what: str, integral: bool = False) -> np.ndarray:
@@ -170,7 +271,8 @@ def _warn_bent_faces(faces, labels, mesh, source: str, size: float, angle_tolera
     corners = np.einsum("tij,tj->ti", np.asarray(mesh.triangles), normals) - offsets[:, None]
     bend = np.zeros(len(faces))
     np.maximum.at(bend, labels, np.abs(corners).max(axis=1))
-    bent = np.flatnonzero(bend > BENT_FACE * size)
+    patch = np.array([face.spread > 0 for face in faces])
+    bent = np.flatnonzero((bend > BENT_FACE * size) & ~patch)
     if len(bent):
         worst = int(bent[np.argmax(bend[bent])])
         warnings.warn(
@@ -203,19 +305,25 @@ def _check_triangles(mesh: trimesh.Trimesh, source: str, size: float) -> None:
         )
 
 
-def _check_closed_and_connected(mesh: trimesh.Trimesh, source: str) -> None:
-    """Every edge shared by exactly two triangles, and one connected body."""
+def _one_closed_body(mesh: trimesh.Trimesh, source: str) -> bool:
+    """Whether the mesh is one closed body (else it is made of pieces).
+
+    An edge used by one triangle is an open mesh (refused). An edge used by more
+    than two, or several bodies, are pieces that touch along an edge or lie
+    apart; :func:`~fcgrasp.pieces.join_pieces` joins them or says which are apart.
+    """
     edge_uses = np.bincount(mesh.edges_unique_inverse)
-    if (edge_uses != 2).any():
-        open_edges = int((edge_uses == 1).sum())
-        shared = int((edge_uses > 2).sum())
-        detail = f"{open_edges} open edge(s)" if open_edges else f"{shared} edge(s) shared by >2"
-        raise MeshError(f"{source}: the mesh is not closed after vertex merging ({detail})")
+    open_edges = int((edge_uses == 1).sum())
+    if open_edges:
+        raise MeshError(
+            f"{source}: the mesh is not closed after vertex merging ({open_edges} open edge(s))"
+        )
+    if (edge_uses > 2).any():
+        return False
     bodies = trimesh.graph.connected_components(
         mesh.face_adjacency, nodes=np.arange(len(mesh.faces)), min_len=1
     )
-    if len(bodies) > 1:
-        raise MeshError(f"{source}: the mesh has {len(bodies)} disconnected bodies; expected one")
+    return len(bodies) == 1
 
 
 def _orient(mesh: trimesh.Trimesh, source: str) -> None:

@@ -26,7 +26,10 @@ class Face:
     ``vertices`` is the outer boundary, counter-clockwise seen from outside;
     ``holes`` are inner boundaries (clockwise seen from outside). The plane is
     ``normal · x = offset`` with ``normal`` the inward unit normal n_i.
-    ``triangles`` holds the face's triangles as a (t, 3, 3) array.
+    ``triangles`` holds the face's triangles as a (t, 3, 3) array. ``spread`` is the
+    largest angle between a triangle's normal and ``normal`` for a planar patch of a
+    tessellated surface (:mod:`fcgrasp.patches`), 0 for a face planar within the
+    coplanarity tolerance.
     """
 
     id: int
@@ -37,6 +40,7 @@ class Face:
     centroid: np.ndarray
     offset: float
     triangles: np.ndarray
+    spread: float = 0.0
 
     @cached_property
     def frame(self) -> np.ndarray:
@@ -118,6 +122,19 @@ class Polyhedron:
     volume: float
     support_faces: tuple[int, ...]
     angle_tolerance: float
+    patch_angle: float = 0.0
+    """δ (radians) the faces were merged into planar patches with; 0: exact faces only."""
+    patch_distance: float = 0.0
+    """h (metres): how far a patch's corners may lie off its plane."""
+    pieces: int = 1
+    """How many closed pieces the mesh was joined from (:mod:`fcgrasp.pieces`)."""
+    uncontactable: dict[int, str] = dataclasses.field(default_factory=dict)
+    """Faces no fingertip can touch, with the reason (:mod:`fcgrasp.contactable`)."""
+
+    @property
+    def spread(self) -> float:
+        """The largest normal spread of a contactable patch (radians; 0 for exact faces)."""
+        return max((face.spread for face in self.contactable_faces), default=0.0)
 
     @property
     def bounds(self) -> np.ndarray:
@@ -165,9 +182,9 @@ class Polyhedron:
 
     @property
     def contactable_faces(self) -> tuple[Face, ...]:
-        """The faces a finger may touch: all but the support faces."""
-        support = set(self.support_faces)
-        return tuple(face for face in self.faces if face.id not in support)
+        """The faces a finger may touch: all but the support faces and the uncontactable."""
+        excluded = set(self.support_faces) | set(self.uncontactable)
+        return tuple(face for face in self.faces if face.id not in excluded)
 
     def with_support_faces(self, face_ids: tuple[int, ...] | list[int]) -> Polyhedron:
         """A copy whose support faces are ``face_ids`` (validated)."""

@@ -45,12 +45,15 @@ def plan_document(result: Plan, scale: float = 1.0) -> dict:
             "angle_tolerance": polyhedron.angle_tolerance,
             "center_of_mass": polyhedron.center_of_mass,
             "support_faces": list(polyhedron.support_faces),
-            "faces": [
-                {"id": f.id, "normal": f.normal, "centroid": f.centroid, "area": f.area}
-                for f in polyhedron.faces
-            ],
+            "patch_angle": polyhedron.patch_angle,
+            "patch_distance": polyhedron.patch_distance,
+            "pieces": polyhedron.pieces,
+            "faces": [_face_document(face, polyhedron) for face in polyhedron.faces],
         },
         "mu": result.mu,
+        "planning_mu": result.planning_mu,
+        "security_distance": result.security_distance,
+        "tip_radius": result.tip_radius,
         "face_sets": face_sets,
         "grasp": grasps[0] if grasps else None,
         "grasps": grasps,
@@ -62,13 +65,27 @@ def plan_document(result: Plan, scale: float = 1.0) -> dict:
     return document
 
 
+def _face_document(face, polyhedron) -> dict:
+    """A face: id, inward normal, centroid, area, and whether a fingertip can touch it."""
+    document = {"id": face.id, "normal": face.normal, "centroid": face.centroid, "area": face.area}
+    if face.spread:
+        document["spread"] = face.spread
+    if face.id in polyhedron.support_faces:
+        document.update(contactable=False, reason="a support face (it rests on the table)")
+    elif face.id in polyhedron.uncontactable:
+        document.update(contactable=False, reason=polyhedron.uncontactable[face.id])
+    else:
+        document["contactable"] = True
+    return document
+
+
 def grasp_document(grasp: Grasp) -> dict:
     """One grasp: faces, type, Q, the three contacts and the closure verdict."""
     face_set = grasp.face_set
     contacts = [
-        {"finger": finger, "face": face.id, "point": point, "normal": face.normal}
-        for finger, (face, point) in enumerate(
-            zip(face_set.faces, grasp.points, strict=True), start=1
+        {"finger": finger, "face": face.id, "point": point, "normal": normal}
+        for finger, (face, point, normal) in enumerate(
+            zip(face_set.faces, grasp.points, grasp.normals, strict=True), start=1
         )
     ]
     return {

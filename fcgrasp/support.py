@@ -28,7 +28,8 @@ def table_support_faces(
     A face grouped from triangles up to ``angle_tolerance`` apart (radians) is
     only that flat: its corners may stand up to its extent times
     sin(angle_tolerance) off its plane (a scanned or noisy bottom), so that
-    much is allowed above z = min z, besides 1e-6 of the object's size.
+    much is allowed above z = min z, besides 1e-6 of the object's size; a planar
+    patch (:mod:`fcgrasp.patches`) is allowed its normals' spread instead when larger.
 
     This is the rule for a mesh as it stands (the planner's support faces). A run
     places the object by its scenario's pose and uses its own, looser rule on
@@ -42,7 +43,7 @@ def table_support_faces(
     support = []
     for face in faces:
         extent = float(np.ptp(face.vertices, axis=0).max())
-        tolerance = exact + extent * np.sin(angle_tolerance)
+        tolerance = exact + extent * np.sin(max(angle_tolerance, face.spread))
         if face.normal[2] > np.cos(TABLE_NORMAL_TOLERANCE) and np.all(
             np.abs(face.vertices[:, 2] - z_min) <= tolerance
         ):

@@ -249,7 +249,9 @@ def test_angle_tolerance_groups_a_face_folded_by_half_a_degree(tolerance_degrees
     tolerance = (
         DEFAULT_ANGLE_TOLERANCE if tolerance_degrees is None else np.radians(tolerance_degrees)
     )
-    polyhedron = polyhedron_from_arrays(mesh.vertices, mesh.faces, angle_tolerance=tolerance)
+    polyhedron = polyhedron_from_arrays(
+        mesh.vertices, mesh.faces, angle_tolerance=tolerance, patch_angle=0.0
+    )
     assert len(polyhedron.faces) == count
     if count == 6:
         # The two halves (sides 2 and 3) become one face of 6 corners; both halves have area
@@ -312,7 +314,7 @@ def test_face_ids_follow_the_first_triangle_of_each_face():
 def test_random_convex_polyhedra(seed, count):
     rng = np.random.default_rng(seed)
     hull = trimesh.convex.convex_hull(rng.uniform(-0.05, 0.05, size=(count, 3)))
-    polyhedron = polyhedron_from_arrays(hull.vertices, hull.faces)
+    polyhedron = polyhedron_from_arrays(hull.vertices, hull.faces, patch_angle=0.0)
     faces = polyhedron.faces
     assert sum(face.area for face in faces) == pytest.approx(hull.area, rel=1e-9)
     assert polyhedron.volume == pytest.approx(hull.volume, rel=1e-9)

@@ -152,7 +152,8 @@ def test_two_disconnected_bodies(tmp_path, kind):
     vertices = np.vstack([CUBE_VERTICES, CUBE_VERTICES + 3.0])
     triangles = np.vstack([CUBE_TRIANGLES, CUBE_TRIANGLES + 8])
     path = WRITERS[kind](tmp_path / f"two.{kind}", vertices, triangles)
-    with pytest.raises(MeshError, match="the mesh has 2 disconnected bodies; expected one"):
+    apart = r"2 pieces that do not join into one solid: piece 1 \(12 triangles\) is 3\.46e\+03 mm"
+    with pytest.raises(MeshError, match=apart):
         load_polyhedron(path)
 
 
@@ -189,8 +190,13 @@ def test_edge_shared_by_more_than_two_triangles(tmp_path):
     vertices = np.vstack([TETRA_VERTICES, mirrored[1:3]])  # new vertices 4, 5
     second = np.array([[0, 5, 4], [0, 4, 3], [4, 5, 3], [5, 0, 3]])
     triangles = np.vstack([TETRA_TRIANGLES, second])
-    with pytest.raises(MeshError, match=r"not closed .*\(1 edge\(s\) shared by >2\)"):
-        polyhedron_from_arrays(vertices, triangles)
+    joined = polyhedron_from_arrays(vertices, triangles)
+    assert joined.pieces == 2
+    # Each piece grows by 0.6e-4 to 1.8e-4 of the size (fcgrasp.pieces): twice the volume
+    # and at most each piece's area times the largest offset more.
+    single = polyhedron_from_arrays(TETRA_VERTICES, TETRA_TRIANGLES)
+    grown = 2 * sum(face.area for face in single.faces) * 1.8e-4
+    assert 2 * single.volume < joined.volume <= 2 * single.volume + grown
 
 
 def test_zero_volume(tmp_path):

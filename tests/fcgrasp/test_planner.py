@@ -235,10 +235,14 @@ def test_faces_too_narrow_for_the_security_distance_are_the_reason_given():
     outline = 0.01 * np.column_stack([np.cos(angles), np.sin(angles)])
     polyhedron = polyhedron_from_arrays(*_arrays(shapes.prism(outline, 0.06)))
     result = plan(polyhedron, 0.5)
-    assert not result.grasps and all(ranked.too_narrow for ranked in result.ranking)
-    assert result.reason.startswith("no accepted set has room for its contacts with mu = 0.5: 4:")
-    assert "keeps no area when shrunk by the security distance (0.005 m)" in result.reason
-    assert result.reason.endswith("; a smaller security distance may help")
+    # Dropped before §3.1 (fcgrasp.contactable), not found out at §4.
+    assert not result.grasps and not result.face_sets
+    assert sorted(result.polyhedron.uncontactable) == [0, 1, 2, 3, 4, 5, 6, 7]
+    assert result.reason == (
+        "no set of faces allows a force-closure grasp with mu = 0.5; 8 of 9 faces are not "
+        "contactable (face 0 has no point 5 mm (the security distance) inside its border); "
+        "a smaller --security-distance (now 5 mm) may help"
+    )
     assert plan(polyhedron, 0.5, security_distance=0.002).grasps
 
 

@@ -254,11 +254,13 @@ def test_a_noisy_bottom_merged_by_the_angle_tolerance_is_the_support_face():
     bottom = np.isclose(vertices[:, 2], vertices[:, 2].min())
     noise = np.random.default_rng(7).uniform(0.0, 6e-5, size=int(bottom.sum()))
     vertices[bottom, 2] += noise
-    noisy = polyhedron_from_arrays(vertices, box.faces, angle_tolerance=np.radians(1.0))
+    noisy = polyhedron_from_arrays(
+        vertices, box.faces, angle_tolerance=np.radians(1.0), patch_angle=0.0
+    )
     assert len(noisy.faces) == 6
     (support,) = noisy.support_faces
     assert noisy.faces[support].normal[2] > 0.9999
-    exact = polyhedron_from_arrays(vertices, box.faces, angle_tolerance=0.0)
+    exact = polyhedron_from_arrays(vertices, box.faces, angle_tolerance=0.0, patch_angle=0.0)
     assert len(exact.faces) > 6  # at 0 deg the noisy bottom stays many faces
 
 
