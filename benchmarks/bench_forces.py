@@ -21,8 +21,8 @@ import time
 import numpy as np
 
 from executor.cli.output import format_table
-from executor.force_problem import ForceProblem
-from executor.forces import OsqpForceSolver, solve_forces
+from executor.forces.problem import ForceProblem
+from executor.forces.solve import OsqpForceSolver, solve_forces
 
 A = 0.05
 POINTS = np.array([[-A, 0.0, 0.0], [A, 0.0, 0.0], [0.0, -A, 0.0]])

@@ -1,6 +1,6 @@
 """IK time per grasp and success rate over the shipped objects: ``python benchmarks/bench_ik.py``.
 
-The grasps are the hand-made plans of ``tests/executor/test_reach_plans.py``
+The grasps are the hand-made plans of ``tests/executor/reaching/test_reach_plans.py``
 (one to two per shipped object), each tried with the object turned about the
 vertical by several yaw angles (and moved on the table), so that the wrist
 has to find a new pose each time. Three IK settings are compared in the same
@@ -20,14 +20,15 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests" / "executor"))
+sys.path.insert(0, str(ROOT / "tests" / "executor" / "reaching"))
 
 from test_reach_plans import GRASPS, OBJECTS, plan_document  # noqa: E402
 
 from executor.cli.output import format_table  # noqa: E402
-from executor.hand import default_hand  # noqa: E402
-from executor.ik import IKOptions  # noqa: E402
-from executor.reach import assess, parse_plan, scene_for  # noqa: E402
+from executor.hand.model import default_hand  # noqa: E402
+from executor.plans.reader import parse_plan  # noqa: E402
+from executor.reaching.ik import IKOptions  # noqa: E402
+from executor.reaching.reach import assess, scene_for  # noqa: E402
 
 SETTINGS = {
     "1 start": IKOptions(starts=1),

@@ -4,7 +4,7 @@
 Each case plans a shipped mesh at a scale (``fcgrasp plan --scale S --mu MU
 --top 5``, in memory) and runs reach on it, the object resting on its support
 face or moved along and turned about the vertical ("@x,y,yaw"), twice in the
-same process: first as before (:func:`executor.hand_collision.forced_collisions`
+same process: first as before (:func:`executor.hand.collision.forced_collisions`
 replaced by one that finds nothing, so every candidate that passes the span and
 palm checks goes to the IK), then as shipped. A row gives the verdict, the
 candidates tried (grasps x finger orders), how many of them ran the IK and its
@@ -44,7 +44,8 @@ MU = {"paper_example.obj": 0.36}
 
 def _case(mesh: str, scale: float, move):
     """The plan of a scaled mesh and the object pose values for reach (None: resting)."""
-    from executor.reach import from_planner, scene_for
+    from executor.plans.reader import from_planner
+    from executor.reaching.reach import scene_for
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
 
@@ -59,10 +60,10 @@ def _case(mesh: str, scale: float, move):
 
 
 def _reach(hand, planned, values) -> tuple:
-    from executor.reach import reach_plan
+    from executor.reaching.reach import reach
 
     began = time.process_time()
-    chosen, tried = reach_plan(hand, planned, values)
+    chosen, tried = reach(hand, planned, values)
     return chosen, tried, time.process_time() - began
 
 
@@ -73,13 +74,13 @@ def _answer(chosen) -> tuple:
 
 
 def run() -> list[list]:
-    from executor.hand import default_hand
+    from executor.hand.model import default_hand
 
     hand = default_hand()
     rows = []
     for mesh, scale, move in CASES:
         planned, values = _case(mesh, scale, move)
-        with mock.patch("executor.reach.forced_collisions", lambda *args: []):
+        with mock.patch("executor.reaching.reach.forced_collisions", lambda *args: []):
             before = _reach(hand, planned, values)
         after = _reach(hand, planned, values)
         name = f"{Path(mesh).stem} x{scale:g}" + ("" if move is None else "@{},{},{}".format(*move))

@@ -29,8 +29,8 @@ def main() -> None:
     args = parser.parse_args()
 
     from executor.cli.output import format_table
-    from executor.run import run_scenario
-    from executor.scenario import load_scenario
+    from executor.scenario.file import load_scenario
+    from executor.scenario.run import run_scenario
 
     rows, totals = [], {}
     load_before = os.getloadavg()[0]

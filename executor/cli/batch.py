@@ -30,8 +30,8 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.batch import COLUMNS, run_batch, short_reason
     from executor.cli.output import format_table
+    from executor.scenario.batch import COLUMNS, run_batch, short_reason
     from fcgrasp.errors import InputError
 
     if args.jobs < 1:

@@ -19,34 +19,9 @@ reason), as ``fcgrasp reach`` and ``fcgrasp forces`` answer.
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from executor.cli.common import check_plan_mesh, read_json
 from executor.cli.output import print_json
-from executor.json_fields import JsonFields
-from executor.plan_file import (
-    check_unit_normal,
-    grasp_at,
-    grasp_contacts,
-    no_grasp_reason,
-    planned_grasps,
-)
-from fcgrasp.errors import InputError
-
-
-@dataclass(frozen=True)
-class GraspToCheck:
-    """What the closure test takes, and the ε a plan file recorded for it (None otherwise)."""
-
-    mu: float
-    center_of_mass: np.ndarray
-    points: np.ndarray
-    normals: np.ndarray
-    torque_scale: float
-    planned_epsilon: float | None = None
 
 
 def add_parser(subparsers) -> None:
@@ -64,6 +39,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from executor.plans.grasp_file import NoGrasp, read_grasp
     from fcgrasp.closure import check_force_closure
 
     grasp = read_grasp(args.grasp, args.index)
@@ -92,69 +68,3 @@ def run(args: argparse.Namespace) -> int:
             f"(m = {result.cone_edges} cone edges, rho = {result.torque_scale:.6g} m{planned})"
         )
     return 0 if result.force_closure else 1
-
-
-@dataclass(frozen=True)
-class NoGrasp:
-    """A plan without grasps, asked for its best one: a valid negative answer (exit 1)."""
-
-    reason: str
-
-
-def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
-    """The grasp of a grasp file or of a plan's grasp ``index`` (typed), :class:`NoGrasp` for
-    a plan without grasps, or InputError."""
-    document = read_json(path)
-    fields = JsonFields(path)
-    if isinstance(document, dict) and "object" in document and "contacts" not in document:
-        grasp = _from_plan(document, fields, index)
-        check_plan_mesh(document, path, fields)
-        return grasp
-    fields.schema(document, required=False)
-    mu = fields.number(fields.field(document, "mu"), "'mu'")
-    com = np.array(fields.vector(fields.field(document, "center_of_mass"), 3, "'center_of_mass'"))
-    contacts = fields.objects(fields.field(document, "contacts"), "'contacts'")
-    points = _rows(fields, contacts, "point")
-    normals = _rows(fields, contacts, "normal")
-    for k, normal in enumerate(normals.tolist()):  # as reach and forces read a plan's
-        check_unit_normal(normal, f"{path}: contacts[{k}].normal")
-    if document.get("torque_scale") is not None:
-        rho = fields.number(document["torque_scale"], "'torque_scale'")
-        return GraspToCheck(mu, com, points, normals, rho)
-    if not (len(points) and np.isfinite(points).all() and np.isfinite(com).all()):
-        return GraspToCheck(mu, com, points, normals, 1.0)  # the closure test says what is wrong
-    rho = float(np.linalg.norm(points - com, axis=1).max())
-    if not (np.isfinite(rho) and rho > 0):
-        raise InputError(
-            f"{path}: no torque_scale given and rho, the largest distance from the centre of "
-            f"mass to a contact, is {rho:g}"
-        )
-    return GraspToCheck(mu, com, points, normals, rho)
-
-
-def _from_plan(document: dict, fields: JsonFields, index: int) -> GraspToCheck | NoGrasp:
-    """A plan's grasp ``index`` with the plan's μ, centre of mass and recorded ρ and ε."""
-    fields.schema(document)
-    mu = fields.number(fields.field(document, "mu"), "'mu'")
-    obj = fields.field(document, "object")
-    com = fields.vector(fields.field(obj, "center_of_mass", "object"), 3, "object.center_of_mass")
-    grasps = planned_grasps(document, fields)
-    if not grasps and index == 0:
-        return NoGrasp(no_grasp_reason(document))
-    grasp = grasp_at(grasps, index, fields)
-    key = f"grasps[{index}]"
-    contacts = grasp_contacts(fields, grasp, key)
-    closure = fields.field(grasp, "closure", key)
-    rho = fields.number(fields.field(closure, "torque_scale", f"{key}.closure"), "torque_scale")
-    epsilon = fields.number(fields.field(grasp, "epsilon", key), f"{key}.epsilon")
-    points, normals = np.array(contacts.points), np.array(contacts.normals)
-    return GraspToCheck(mu, np.array(com), points, normals, rho, epsilon)
-
-
-def _rows(fields: JsonFields, contacts: list[dict], key: str) -> np.ndarray:
-    """The (k, 3) array of every contact's ``key`` (point or normal)."""
-    rows = [
-        fields.vector(fields.field(c, key), 3, f"contacts[{k}].{key}")
-        for k, c in enumerate(contacts)
-    ]
-    return np.array(rows, dtype=float).reshape(-1, 3)

@@ -19,10 +19,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executor.cli.common import check_plan_mesh, read_plan
 from executor.cli.output import format_table, print_json
-from executor.plan_file import no_grasp_reason
-from executor.plan_forces import force_problem
 
 NOT_PRESSING = "n/a (f_n = 0)"
 """The ratio cell of a finger that does not press: margin / (mu f_n) has no value."""
@@ -70,15 +67,16 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.capacity import grasp_capacity
-    from executor.forces import solve_forces
+    from executor.forces.capacity import grasp_capacity
+    from executor.forces.from_plan import force_problem
+    from executor.forces.solve import solve_forces
+    from executor.plans.reader import read_plan
 
     _check_options(args)
-    document, fields = read_plan(args.plan)
+    plan = read_plan(args.plan)
     problem = force_problem(
-        document,
+        plan,
         args.grasp,
-        fields,
         mass=args.mass,
         external_wrench=args.wrench,
         gravity=args.gravity,
@@ -87,9 +85,8 @@ def run(args: argparse.Namespace) -> int:
         margin=args.margin,
         cone_sides=args.cone_sides,
     )
-    check_plan_mesh(document, args.plan, fields)
     if problem is None:
-        return _no_grasp(args, document)
+        return _no_grasp(args, plan.reason)
     solution = solve_forces(problem, solver=args.solver)
     capacity = None
     if solution.ok and (args.capacity or args.plot):
@@ -106,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _check_options(args: argparse.Namespace) -> None:
     """The solver, --directions and a --plot file that can be written, before any solving."""
-    from executor.forces import check_solver
+    from executor.forces.solve import check_solver
     from fcgrasp.errors import InputError
 
     check_solver(args.solver)
@@ -116,7 +113,7 @@ def _check_options(args: argparse.Namespace) -> None:
             f"--directions must be from {MIN_DIRECTIONS} to {MAX_DIRECTIONS}, got {args.directions}"
         )
     if args.plot is not None:
-        from executor.capacity_plot import picture_format
+        from executor.forces.capacity_plot import picture_format
 
         if args.plot.is_dir():
             raise InputError(f"--plot {args.plot}: is a directory, expected a picture file name")
@@ -148,7 +145,7 @@ def _probe_writable(path: Path) -> None:
 
 def _plot(capacity, path: Path) -> None:
     """Write the capacity picture (its format from the suffix); an unwritable path is bad input."""
-    from executor.capacity_plot import plot_capacity
+    from executor.forces.capacity_plot import plot_capacity
     from fcgrasp.errors import InputError
 
     try:
@@ -157,9 +154,8 @@ def _plot(capacity, path: Path) -> None:
         raise InputError(f"--plot {path}: cannot write ({error.strerror or error})") from None
 
 
-def _no_grasp(args: argparse.Namespace, document: dict) -> int:
+def _no_grasp(args: argparse.Namespace, reason: str) -> int:
     """The answer for a plan without a grasp: its reason, as ``fcgrasp check`` gives it."""
-    reason = no_grasp_reason(document)
     if args.json:
         print_json({"status": "infeasible", "reason": reason, "fingers": [], "capacity": None})
     else:
@@ -212,7 +208,7 @@ def _clean(value):
     """Round solver dust (|x| < SOLVER_DUST, 1e-9 N) to zero for the text table."""
     import numpy as np
 
-    from executor.force_solution import SOLVER_DUST
+    from executor.forces.solution import SOLVER_DUST
 
     cleaned = np.where(np.abs(value) < SOLVER_DUST, 0.0, value)
     return cleaned if cleaned.ndim else float(cleaned)

@@ -14,12 +14,8 @@ import argparse
 import math
 from pathlib import Path
 
-from executor.cli.common import read_json
 from executor.cli.output import format_table, print_json
-from executor.json_fields import JsonFields
-from executor.object_pose import check_pose_values
-from executor.plan_file import no_grasp_reason
-from executor.reach_report import document
+from executor.plans.object_pose import check_pose_values
 
 
 def add_parser(subparsers) -> None:
@@ -40,18 +36,19 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.hand import default_hand
-    from executor.reach import parse_plan, reach_at, scene_for
+    from executor.hand.model import default_hand
+    from executor.plans.reader import read_plan
+    from executor.reaching.reach import reach_at, scene_for
+    from executor.reaching.report import document
 
     pose = args.object_pose
     if pose is not None:
         pose = list(check_pose_values(pose, "--object-pose"))
-    raw = read_json(args.plan)
-    plan = parse_plan(raw, base=args.plan.parent, fields=JsonFields(args.plan))
+    plan = read_plan(args.plan)
     hand = default_hand()
     placed, scene = scene_for(plan, pose)
     chosen, tried = reach_at(hand, plan, placed, scene)
-    doc = document(hand, chosen, tried, placed, no_grasp_reason(raw))
+    doc = document(hand, chosen, tried, placed, plan.reason)
     if args.json:
         print_json(doc)
     elif not plan.grasps:  # as check and forces say it, without an empty table

@@ -39,8 +39,8 @@ def summary_line(name: str, outcome) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.run import run_scenario
-    from executor.scenario import load_scenario
+    from executor.scenario.file import load_scenario
+    from executor.scenario.run import run_scenario
 
     scenario = load_scenario(args.scenario)
     outcome = run_scenario(scenario, args.out)

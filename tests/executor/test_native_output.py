@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from executor.hand import load_hand
+from executor.hand.model import load_hand
 from executor.native_output import captured_stderr, silenced
 from fcgrasp.errors import InputError
 
@@ -40,7 +40,7 @@ def test_an_unexpected_error_keeps_the_librarys_words(capfd):
 
 def test_the_hand_loads_with_stderr_closed():
     # sys.stderr is None and fd 2 is closed: the capture's flush raised AttributeError.
-    code = "from executor.hand import load_hand; load_hand(); print('loaded')"
+    code = "from executor.hand.model import load_hand; load_hand(); print('loaded')"
     done = subprocess.run(
         [sys.executable, "-c", code], stderr=subprocess.DEVNULL, capture_output=False,
         stdout=subprocess.PIPE, text=True, check=False, close_fds=True,

@@ -1,0 +1,313 @@
+"""One scenario end to end: plan -> reach -> forces -> simulate, each stage's file in ``out``.
+
+Writes plan.json, reach.json, forces.json (the formats ``fcgrasp plan/reach/forces
+--json`` print), result.json, log.jsonl, PyBullet's logs and grasp.png
+(:data:`RUN_FILES`; a previous run's are removed first). A stage that answers
+"no" (no force-closure grasp, none reachable, no forces within the limits,
+torques over the effort limits) ends the run with its reason; result.json is
+written in every case.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from executor.json_output import SCHEMA, to_jsonable
+from executor.plans.object_pose import TABLE_TOLERANCE
+from executor.scenario.file import Scenario, check_mass
+from fcgrasp.errors import FcgraspError, InputError
+from fcgrasp.output_dir import make_output_dir
+
+EXIT_HELD, EXIT_NEGATIVE = 0, 1
+
+RUN_FILES = (
+    "plan.json",
+    "reach.json",
+    "forces.json",
+    "result.json",
+    "log.jsonl",
+    "grasp.png",
+    "pybullet_robot.bin",
+    "pybullet_contacts.bin",
+)
+"""Every file a run writes into its output directory (executor/sim/log.py names the last four)."""
+
+
+@dataclass
+class RunOutcome:
+    """The exit code (0 held, 1 a negative answer, 3 the force solvers failed), the reason
+    and result.json's content."""
+
+    code: int
+    held: bool
+    reason: str | None
+    result: dict
+
+
+def _write(path: Path, document: dict) -> None:
+    path.write_text(json.dumps({"schema": SCHEMA, **to_jsonable(document)}, indent=2) + "\n")
+
+
+@contextmanager
+def scenario_key(key: str):
+    """Name the scenario key in the one-line message of a file that does not load."""
+    try:
+        yield
+    except FcgraspError as error:
+        raise InputError(f"scenario key {key!r}: {error}") from None
+
+
+def support_faces_at(polyhedron, pose: np.ndarray, tolerance: float = 1e-6) -> tuple[int, ...]:
+    """Faces lying on the table z = 0 with the object at ``pose`` (their inward normal is +z).
+
+    A face counts when its inward normal is within 1 deg of +z and its centroid within
+    ``tolerance`` of z = 0 (a run passes TABLE_TOLERANCE, 1 mm). Looser on purpose than
+    :func:`fcgrasp.support.table_support_faces`, the rule for a mesh as it stands (every
+    corner within 1e-6 of its size of z = min z): an explicit pose is typed by hand and
+    rounded, which tilts the face the object rests on and leaves it a fraction of a
+    millimetre off the table; PyBullet's settle takes that out (TABLE_TOLERANCE), and the
+    face must stay out of the planner's reach all the same.
+    """
+    ids = []
+    for face in polyhedron.faces:
+        normal = pose[:3, :3] @ np.asarray(face.normal)
+        centroid = pose[:3, :3] @ np.asarray(face.centroid) + pose[:3, 3]
+        if normal[2] > math.cos(math.radians(1.0)) and abs(centroid[2]) < tolerance + 1e-9:
+            ids.append(int(face.id))
+    return tuple(ids)
+
+
+def object_pose(scenario: Scenario, polyhedron) -> np.ndarray:
+    """T_WO: the resting pose ("auto") or the scenario's X Y Z ROLL PITCH YAW.
+
+    R = Rz(yaw) Ry(pitch) Rx(roll) (Pinocchio's ``rpyToMatrix``). An explicit pose
+    must put the object on the table, statically stable: :func:`check_on_table`,
+    :func:`check_stable`.
+    """
+    from fcgrasp.support import resting_pose
+
+    if scenario.pose is None:
+        return np.asarray(resting_pose(polyhedron), dtype=float)
+    pose = np.eye(4)
+    pose[:3, :3] = pin.rpy.rpyToMatrix(*scenario.pose[3:])
+    pose[:3, 3] = scenario.pose[:3]
+    check_on_table(polyhedron, pose)
+    check_stable(polyhedron, pose)
+    return pose
+
+
+def check_on_table(polyhedron, pose: np.ndarray) -> None:
+    """:class:`InputError` unless the object's lowest point at ``pose`` is within
+    :data:`TABLE_TOLERANCE` of the table z = 0."""
+    lowest = float(np.min(polyhedron.mesh.vertices @ pose[2, :3] + pose[2, 3]))
+    if abs(lowest) > TABLE_TOLERANCE:
+        side = "below" if lowest < 0 else "above"
+        raise InputError(
+            f"scenario key 'object.pose': puts the object's lowest point "
+            f"{abs(lowest) * 1e3:.1f} mm {side} the table z = 0 (at most "
+            f"{TABLE_TOLERANCE * 1e3:g} mm either way)"
+        )
+
+
+def check_stable(polyhedron, pose: np.ndarray) -> None:
+    """:class:`InputError` unless the centre of mass at ``pose`` is strictly over the support
+    polygon: the convex hull (x, y) of the vertices within :data:`TABLE_TOLERANCE` of the
+    lowest one. On an edge or a vertex the object would topple in the settle, before the
+    fingers close, and the hand would grasp it elsewhere than planned."""
+    from shapely.geometry import MultiPoint, Point
+
+    world = polyhedron.mesh.vertices @ pose[:3, :3].T + pose[:3, 3]
+    support = MultiPoint(world[world[:, 2] <= world[:, 2].min() + TABLE_TOLERANCE, :2])
+    hull = support.convex_hull
+    centre = pose[:3, :3] @ np.asarray(polyhedron.center_of_mass) + pose[:3, 3]
+    if hull.geom_type == "Polygon" and hull.contains(Point(centre[:2])):
+        return
+    touches = {"Point": "at one vertex", "LineString": "along one edge"}.get(
+        hull.geom_type, "on a polygon"
+    )
+    raise InputError(
+        f"scenario key 'object.pose': not statically stable: the object touches the table "
+        f"{touches} and its centre of mass is not strictly over it "
+        f"({hull.distance(Point(centre[:2])) * 1e3:.1f} mm outside; it would topple before the "
+        "grasp)"
+    )
+
+
+def clear_run_files(out: Path) -> None:
+    """Remove a previous run's files (:data:`RUN_FILES`, nothing else) from ``out``, so that
+    a run which stops earlier, or crashes, leaves no other run's result behind."""
+    for name in RUN_FILES:
+        path = out / name
+        if path.is_dir() and not path.is_symlink():
+            raise InputError(f"output directory {out}: {name} is a directory; a run writes a file")
+        try:
+            path.unlink(missing_ok=True)
+        except OSError as error:
+            raise InputError(
+                f"output directory {out}: cannot remove the previous run's {name} "
+                f"({error.strerror})"
+            ) from None
+
+
+def _pose_values(pose: np.ndarray) -> list[float]:
+    return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
+
+
+def reach_and_approach(hand, plan, pose_values, settings=None):
+    """The first reachable grasp of :func:`executor.reaching.reach.candidates` that can be
+    approached.
+
+    With ``settings`` (SimSettings) a reachable grasp must also be approachable:
+    every finger can open at least ``settings.approach_gap`` out of its contact
+    along a collision-free path (executor/reaching/approach.py); one that cannot is
+    reported unreachable with that reason and the next candidate is tried.
+    Returns (chosen report or None, every report, the grasp used (fingers
+    possibly swapped), the chosen grasp's approach or None).
+    """
+    from executor.reaching.approach import retract
+    from executor.reaching.reach import assess, candidates, scene_for
+
+    pose, scene = scene_for(plan, pose_values)  # the run's mesh: from_planner keeps it
+    tried = []
+    for grasp in candidates(plan):
+        report = assess(hand, grasp, pose, scene)
+        approach = None
+        if report.reachable and settings is not None:
+            approach = retract(
+                hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
+                settings.approach_gap, scene,
+            )  # fmt: skip
+            if not approach.ok:
+                report = replace(report, reachable=False, reason=approach.reason)
+        tried.append(report)
+        if report.reachable:
+            return report, tried, grasp, approach
+    return None, tried, None, None
+
+
+def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
+    """Run a scenario and write every file into ``out`` (created if needed)."""
+    from executor.forces.disturbance_margin import disturbance_loads, warn_unresisted
+    from executor.forces.problem import ForceProblem
+    from executor.forces.solve import solve_forces
+    from executor.forces.torques import grasp_torques
+    from executor.hand.model import default_hand, load_hand
+    from executor.plans.reader import from_planner
+    from executor.reaching.report import document as reach_document
+    from executor.sim.object_body import WOOD_DENSITY, mass_properties
+    from executor.sim.run_loop import simulate
+    from executor.sim.types import GraspToExecute
+    from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.planner import plan
+    from fcgrasp.report import plan_document
+
+    started = time.perf_counter()
+    angle = (
+        DEFAULT_ANGLE_TOLERANCE if scenario.angle_tolerance is None else scenario.angle_tolerance
+    )
+    with scenario_key("object.mesh"):
+        polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
+    with scenario_key("hand.urdf"):  # before the output directory, as every bad input
+        hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
+    pose = object_pose(scenario, polyhedron)  # an explicit pose is checked against the table
+    support = support_faces_at(polyhedron, pose, tolerance=TABLE_TOLERANCE)
+    polyhedron = polyhedron.with_support_faces(support)
+    mass = scenario.mass
+    if mass is None:  # checked before the output exists, as the scenario's own mass is
+        volume = polyhedron.mesh.volume
+        mass = check_mass(volume * WOOD_DENSITY, f"the default mass ({volume:.4g} m^3 of wood)")
+    out = make_output_dir(out, "output directory")
+    clear_run_files(out)
+    timing: dict[str, float] = {}
+    result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
+
+    def finish(reason: str | None, stage: str, held: bool = False, code: int | None = None):
+        result.update(held=held, reason=reason, stage=stage, timing=timing)
+        _write(out / "result.json", result)
+        code = (EXIT_HELD if held else EXIT_NEGATIVE) if code is None else code
+        return RunOutcome(code, held, reason, result)
+
+    planned = plan(
+        polyhedron, scenario.mu, top_k=scenario.top_k, security_distance=scenario.security_distance
+    )
+    plan_doc = {"schema": SCHEMA, **plan_document(planned, scale=scenario.scale)}
+    _write(out / "plan.json", plan_doc)
+    timing["plan"] = time.perf_counter() - started
+    result.update(mass=mass, mu=scenario.mu, object_pose=pose)
+    if not planned.grasps:
+        return finish(f"no grasp: {planned.reason}", "plan")
+
+    t = time.perf_counter()
+    chosen, tried, grasp, approach = reach_and_approach(
+        hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
+    )  # fmt: skip
+    reach_doc = reach_document(hand, chosen, tried, pin.SE3(pose[:3, :3], pose[:3, 3]))
+    reach_doc["tried_swapped"] = [r.fingers_swapped for r in tried]  # schema 1 readers
+    reach_doc["approach"] = None if approach is None else approach.as_dict()
+    _write(out / "reach.json", reach_doc)
+    timing["reach"] = time.perf_counter() - t
+    if chosen is None:
+        reasons = "; ".join(
+            f"grasp {r.grasp_index}{' swapped' if r.fingers_swapped else ''}: {r.reason}"
+            for r in tried
+        )
+        return finish(f"unreachable: {reasons}", "reach")
+    result["grasp"] = {
+        "index": grasp.index,
+        "fingers_swapped": grasp.fingers_swapped,
+        "faces": plan_doc["grasps"][grasp.index]["faces"],
+        "contacts": [
+            {"finger": i + 1, "point": grasp.points[i], "normal": grasp.normals[i]}
+            for i in range(3)
+        ],
+    }
+
+    t = time.perf_counter()
+    gravity = pose[:3, :3].T @ np.array([0.0, 0.0, -9.81])
+    problem = ForceProblem(
+        grasp.points, grasp.normals, scenario.mu, polyhedron.center_of_mass, mass=mass,
+        gravity=gravity, f_min=scenario.f_min, f_max=scenario.f_max,
+    )  # fmt: skip
+    solution = solve_forces(problem)
+    loads = []
+    if solution.ok:
+        normal = np.array([finger.f_normal for finger in solution.fingers])
+        disturbances = scenario.settings.disturbances
+        loads = disturbance_loads(problem, normal, pose[:3, :3], disturbances)
+    _write(out / "forces.json", {**solution.as_dict(), "capacity": None, "disturbances": loads})
+    timing["forces"] = time.perf_counter() - t
+    if not solution.ok:
+        return finish(
+            f"forces {solution.status}: {solution.reason}", "forces", code=solution.exit_code
+        )
+    torques = grasp_torques(hand, chosen.q, solution, pin.SE3(pose[:3, :3], pose[:3, 3]))
+    result["torques"] = torques.as_dict()
+    if not torques.within_limits:
+        return finish(
+            f"infeasible: joint {torques.worst_joint} needs more than its effort limit", "forces"
+        )
+
+    warn_unresisted(loads, scenario.name)  # before the run that may then drop the object
+    t = time.perf_counter()
+    mesh = polyhedron.mesh
+    to_execute = GraspToExecute(
+        mesh, mass_properties(mesh, mass), scenario.mu, pose, chosen.q,
+        solution.forces, grasp.points, grasp.normals, approach,
+    )  # fmt: skip
+    cache = cache_dir if cache_dir is not None else scenario.path.parent / ".cache"
+    simulated = simulate(hand, to_execute, scenario.settings, out_dir=out, cache_dir=cache)
+    timing["simulate"] = time.perf_counter() - t
+    timing["total"] = time.perf_counter() - started
+    result.update(simulated.as_dict())
+    for load, peak in zip(loads, result["disturbances"], strict=True):
+        peak.update(load_squeeze=load["load_squeeze"], load_limit=load["load_limit"])
+    return finish(simulated.reason, "simulate", held=simulated.held)
