@@ -21,7 +21,7 @@ def render(out: Path, pose: str = "fig1a", width: int = 800, height: int = 600) 
     """Write a PNG of the hand in the named pose and return its path."""
     import pybullet as p
 
-    from executor.sim_log import capture_png
+    from executor.sim.log import capture_png
 
     values = json.loads(POSES.read_text())["poses"][pose]
     client = p.connect(p.DIRECT)
