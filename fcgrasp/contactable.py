@@ -23,8 +23,6 @@ def contactable_polyhedron(
 ) -> Polyhedron:
     """The polyhedron to plan on: uncontactable faces marked with their reason, faces partly
     below the fingertip radius clipped to the part above it."""
-    from shapely.geometry import Polygon
-
     table = float(polyhedron.vertices[:, 2].min())
     size = float(np.ptp(polyhedron.vertices, axis=0).max())
     support = set(polyhedron.support_faces)
@@ -33,8 +31,10 @@ def contactable_polyhedron(
     for face in polyhedron.faces:
         if face.id in support:
             continue
-        region = Polygon(face.to_2d(face.vertices), [face.to_2d(h) for h in face.holes])
-        region = region if region.is_valid else region.buffer(0)
+        region = _region(face)
+        if region.is_empty:
+            reasons[face.id] = "has no area (its outline is degenerate)"
+            continue
         if tip_radius > 0:
             region = region.intersection(_above(face, table + tip_radius, size))
             if region.is_empty or region.area <= 1e-12 * size * size:
@@ -52,6 +52,17 @@ def contactable_polyhedron(
         if tip_radius > 0 and region.area < face.area * (1 - 1e-9):
             faces[face.id] = _clipped(face, region)
     return dataclasses.replace(polyhedron, faces=tuple(faces), uncontactable=reasons)
+
+
+def _region(face: Face):
+    """The face's polygon in its 2-D frame, made valid; rings of fewer than 3 points left out."""
+    from shapely.geometry import Polygon
+
+    if len(face.vertices) < 3:
+        return Polygon()
+    holes = [face.to_2d(hole) for hole in face.holes if len(hole) >= 3]
+    region = Polygon(face.to_2d(face.vertices), holes)
+    return region if region.is_valid else region.buffer(0)
 
 
 def _above(face: Face, height: float, size: float):

@@ -64,15 +64,20 @@ def load_polyhedron(
     ``patch_angle=None`` merges with :data:`DEFAULT_PATCH_ANGLE` only a mesh of more
     than :data:`~fcgrasp.patches.AUTO_PATCH_FACES` exact faces.
     """
-    path = _existing_file(path)
+    if not isinstance(path, (str, Path)):
+        raise InputError(f"the mesh path must be a string or a Path, got {path!r}")
+    path = Path(path)
+    if path.is_dir():  # first: a directory "meshes" had an "unknown mesh format '(none)'"
+        raise MeshError(f"{path}: is a directory, not a mesh file")
     file_type = path.suffix.lower().lstrip(".")
-    if file_type == "urdf":
-        return _load_urdf(path, scale, angle_tolerance, patch_angle, patch_distance)
-    if file_type not in FORMATS:
+    if file_type not in (*FORMATS, "urdf"):
         raise MeshError(
             f"{path}: unknown mesh format {path.suffix or '(none)'!r}; "
             f"expected one of {', '.join('.' + f for f in (*FORMATS, 'urdf'))}"
         )
+    path = _existing_file(path)
+    if file_type == "urdf":
+        return _load_urdf(path, scale, angle_tolerance, patch_angle, patch_distance)
     vertices, triangles = _read_mesh(path, file_type)
     return polyhedron_from_arrays(
         vertices,
@@ -86,12 +91,9 @@ def load_polyhedron(
     )
 
 
-def _existing_file(path) -> Path:
-    """The path of a non-empty file, else :class:`MeshError` (or :class:`InputError`)."""
-    if not isinstance(path, (str, Path)):
-        raise InputError(f"the mesh path must be a string or a Path, got {path!r}")
-    path = Path(path)
-    if path.is_dir():  # first: a directory "meshes" had an "unknown mesh format '(none)'"
+def _existing_file(path: Path) -> Path:
+    """The path of a non-empty file, else :class:`MeshError`."""
+    if path.is_dir():
         raise MeshError(f"{path}: is a directory, not a mesh file")
     if not path.is_file():
         raise MeshError(f"{path}: no such file")

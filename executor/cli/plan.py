@@ -31,6 +31,14 @@ def add_parser(subparsers) -> None:
         metavar="M",
         help="distance (m) kept between a contact and its face's border (default 0.005)",
     )
+    parser.add_argument(
+        "--tip-radius",
+        type=float,
+        default=0.0,
+        metavar="M",
+        help="fingertip radius (m): no contact lower than this above the table (default 0; "
+        "fcgrasp run passes the hand's)",
+    )
     parser.add_argument("--cone-edges", type=int, default=8, help="friction cone edges m")
     parser.add_argument(
         "--figures",
@@ -60,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
         top_k=args.top,
         security_distance=security,
         cone_edges=args.cone_edges,
+        tip_radius=args.tip_radius,
     )
     document = plan_document(result, scale=args.scale)
     if args.figures is not None:

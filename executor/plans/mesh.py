@@ -41,6 +41,27 @@ def face_distance(face, point: np.ndarray) -> float:
     return math.hypot(off_plane, polygon.distance(Point(flat(point))))
 
 
+def _offset(face, point: np.ndarray, normal: np.ndarray) -> tuple[float, float]:
+    """Distance (m) and normal angle (rad) of a contact from a face; on a planar patch
+    (``face.spread`` > 0) from the nearest of its true triangles, whose normal the planner
+    gave the contact (fcgrasp.patches.surface_contact)."""
+    if not face.spread:
+        return face_distance(face, point), _angle(face.normal, normal)
+    import trimesh
+
+    triangles = np.asarray(face.triangles, dtype=float)
+    cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    lengths = np.linalg.norm(cross, axis=1)
+    solid = lengths > 0
+    triangles, inward = triangles[solid], -cross[solid] / lengths[solid, None]
+    closest = trimesh.triangles.closest_point(triangles, np.repeat([point], len(triangles), 0))
+    distances = np.linalg.norm(closest - point, axis=1)
+    angles = np.arccos(np.clip(inward @ np.asarray(normal, dtype=float), -1.0, 1.0))
+    fits = (distances <= ON_FACE) & (angles <= NORMAL_ANGLE)
+    best = int(np.flatnonzero(fits)[0]) if fits.any() else int(np.argmin(distances))
+    return float(distances[best]), float(angles[best])
+
+
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
     return math.acos(float(np.clip(a @ b, -1.0, 1.0)))
 
@@ -58,7 +79,7 @@ def check_contacts(polyhedron, grasps, name: str, scale: float) -> None:
                     f"{where}: face {named} does not exist (faces are 0..{len(faces) - 1})"
                 )
             near = faces if named is None else [faces[named]]
-            off = [(face_distance(f, point), _angle(f.normal, normal), f.id) for f in near]
+            off = [(*_offset(f, point, normal), f.id) for f in near]
             if any(d <= ON_FACE and a <= NORMAL_ANGLE for d, a, _ in off):
                 continue
             distance, angle, face = min(off)

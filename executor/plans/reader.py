@@ -81,6 +81,11 @@ class Plan:
     grasps: tuple[PlannedGrasp, ...]
     support_faces: tuple[int, ...] = ()
     angle_tolerance: float = DEFAULT_ANGLE_TOLERANCE
+    patch_angle: float | None = None
+    """δ (radians) the plan's faces were merged into planar patches with (None: the
+    loader's default, which keeps a few-face mesh's exact faces)."""
+    patch_distance: float | None = None
+    """h (metres) of the patches (None: the loader's default)."""
     name: str = "plan"
     """The plan file, for messages."""
     mu: float | None = None
@@ -157,11 +162,29 @@ def parse_plan(document: dict, base: Path | None = None, fields: JsonFields | No
         raise fields.error("object.angle_tolerance", "an angle in [0, pi/2) radians", angle)
     gravity = _support_gravity(obj, fields)
     mesh = _mesh_path(source, base, fields)
+    patch_angle, patch_distance = _patch_settings(obj, fields)
     plan = Plan(
-        mesh, scale, grasps, support_faces, angle, str(fields.source),
-        mu=mu, center_of_mass=com, gravity=gravity, reason=no_grasp_reason(document),
+        mesh, scale, grasps, support_faces, angle, patch_angle, patch_distance,
+        str(fields.source), mu=mu, center_of_mass=com, gravity=gravity,
+        reason=no_grasp_reason(document),
     )  # fmt: skip
     return on_mesh(plan)
+
+
+def _patch_settings(obj: dict, fields: JsonFields) -> tuple[float | None, float | None]:
+    """``object.patch_angle`` (radians, [0, pi/4)) and ``object.patch_distance`` (metres),
+    None where a plan (of an earlier schema) does not record them."""
+    angle = obj.get("patch_angle")
+    if angle is not None:
+        angle = fields.number(angle, "object.patch_angle")
+        if not 0 <= angle < math.pi / 4:
+            raise fields.error("object.patch_angle", "an angle in [0, pi/4) radians", angle)
+    distance = obj.get("patch_distance")
+    if distance is not None:
+        distance = fields.number(distance, "object.patch_distance")
+        if not (math.isfinite(distance) and distance >= 0):
+            raise fields.error("object.patch_distance", "a distance >= 0 metres", distance)
+    return angle, distance
 
 
 def from_planner(planned: PlannerPlan, scale: float) -> Plan:
@@ -188,8 +211,8 @@ def from_planner(planned: PlannerPlan, scale: float) -> Plan:
     reason = planned.reason
     plan = Plan(
         polyhedron.source, scale, grasps, polyhedron.support_faces, polyhedron.angle_tolerance,
-        mu=planned.mu, center_of_mass=np.asarray(polyhedron.center_of_mass, dtype=float),
-        gravity=gravity,
+        polyhedron.patch_angle, polyhedron.patch_distance, mu=planned.mu,
+        center_of_mass=np.asarray(polyhedron.center_of_mass, dtype=float), gravity=gravity,
         reason="the plan has no grasp" + (f" ({reason})" if reason is not None else ""),
     )  # fmt: skip
     return on_mesh(plan, polyhedron)
@@ -208,7 +231,11 @@ def on_mesh(plan: Plan, polyhedron: Polyhedron | None = None) -> Plan:
         if plan.polyhedron is not None:
             return plan
         polyhedron = load_polyhedron(
-            plan.source, scale=plan.scale, angle_tolerance=plan.angle_tolerance
+            plan.source,
+            scale=plan.scale,
+            angle_tolerance=plan.angle_tolerance,
+            patch_angle=plan.patch_angle,
+            patch_distance=plan.patch_distance,
         )
     try:
         polyhedron = polyhedron.with_support_faces(plan.support_faces)
