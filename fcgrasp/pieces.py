@@ -62,11 +62,16 @@ def join_pieces(mesh: trimesh.Trimesh, source: str) -> tuple[trimesh.Trimesh, in
     union = union.simplify(_SIMPLIFY * size)
     bodies = union.decompose()
     if len(bodies) > 1:
-        raise MeshError(_apart_message(source, pieces, size))
-    result = union.to_mesh()
+        raise MeshError(_apart_message(source, pieces, [_trimesh(b) for b in bodies], size))
+    return _trimesh(union), len(pieces)
+
+
+def _trimesh(solid) -> trimesh.Trimesh:
+    """A manifold3d solid as a trimesh (float64 vertices)."""
+    result = solid.to_mesh()
     vertices = np.asarray(result.vert_properties, dtype=float)[:, :3]
     triangles = np.asarray(result.tri_verts, dtype=np.int64)
-    return trimesh.Trimesh(vertices, triangles, process=False), len(pieces)
+    return trimesh.Trimesh(vertices, triangles, process=False)
 
 
 def grow(piece: trimesh.Trimesh, distance: float) -> np.ndarray:
@@ -120,17 +125,23 @@ def _pieces(mesh: trimesh.Trimesh, source: str) -> list[trimesh.Trimesh]:
     return pieces
 
 
-def _apart_message(source: str, pieces: list[trimesh.Trimesh], size: float) -> str:
-    """Which pieces stay apart, and their smallest gap to the rest."""
-    gaps = []
-    for index, piece in enumerate(pieces):
-        others = trimesh.util.concatenate([p for i, p in enumerate(pieces) if i != index])
-        _, distance, _ = trimesh.proximity.closest_point(others, piece.vertices)
-        gaps.append((float(distance.min()), index))
-    gap, index = max(gaps)
+def _apart_message(
+    source: str, pieces: list[trimesh.Trimesh], bodies: list[trimesh.Trimesh], size: float
+) -> str:
+    """Which pieces stay apart after the union, and their gap to the rest."""
+    smallest = min(range(len(bodies)), key=lambda k: (bodies[k].volume, k))
+    body = bodies[smallest]
+    rest = trimesh.util.concatenate([b for k, b in enumerate(bodies) if k != smallest])
+    gap = min(
+        trimesh.proximity.closest_point(rest, body.vertices)[1].min(),
+        trimesh.proximity.closest_point(body, rest.vertices)[1].min(),
+    )
+    gap = float(gap) + 2 * _GROWTH * size  # the bodies are of grown pieces
+    inside = body.contains([piece.vertices.mean(axis=0) for piece in pieces])
+    named = ", ".join(str(k) for k in np.flatnonzero(inside)[:5]) or "?"
     return (
-        f"{source}: the mesh has {len(pieces)} pieces that do not join into one solid: "
-        f"piece {index} ({len(pieces[index].faces)} triangles) is {gap * 1e3:.3g} mm from the "
-        f"others, more than the {JOIN_GAP * size * 1e3:.2g} mm ({JOIN_GAP:g} of the size) "
-        "within which touching pieces are joined"
+        f"{source}: the mesh has {len(pieces)} pieces that do not join into one solid "
+        f"({len(bodies)} bodies): piece(s) {named} lie {gap * 1e3:.3g} mm from the others, "
+        f"more than the {JOIN_GAP * size * 1e3:.2g} mm ({JOIN_GAP:g} of the size) within "
+        "which touching pieces are joined"
     )
