@@ -104,6 +104,7 @@ def _pieces(mesh: trimesh.Trimesh, source: str) -> list[trimesh.Trimesh]:
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
+    mesh = _without_internal_walls(mesh)
     uses = np.bincount(mesh.edges_unique_inverse)
     by_edge = np.argsort(mesh.edges_unique_inverse, kind="stable")
     starts = np.concatenate([[0], np.cumsum(uses)[:-1]])
@@ -118,11 +119,23 @@ def _pieces(mesh: trimesh.Trimesh, source: str) -> list[trimesh.Trimesh]:
     for index, piece in enumerate(pieces):
         if not piece.is_watertight:
             raise MeshError(
-                f"{source}: the mesh is made of {len(pieces)} pieces, and piece {index} "
-                f"({len(piece.faces)} triangles) is not closed; each piece must be a closed "
-                "solid to be joined"
+                f"{source}: the mesh's pieces touch along edges that more than two triangles "
+                f"use, and cannot be told apart into closed pieces (piece {index} of "
+                f"{len(pieces)}, {len(piece.faces)} triangles, is open); give each piece "
+                "vertices of its own"
             )
     return pieces
+
+
+def _without_internal_walls(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+    """The mesh without pairs of triangles on the same three vertices wound opposite ways:
+    the shared wall of two pieces touching face to face, inside the solid."""
+    key = np.sort(mesh.faces, axis=1)
+    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    walls = counts[inverse.ravel()] == 2
+    if not walls.any():
+        return mesh
+    return trimesh.Trimesh(mesh.vertices, mesh.faces[~walls], process=False)
 
 
 def _apart_message(

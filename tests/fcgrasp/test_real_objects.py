@@ -1,0 +1,209 @@
+"""Objects as users have them: URDFs, touching pieces, tessellated surfaces, contactable faces."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fcgrasp.closure import check_force_closure
+from fcgrasp.errors import MeshError
+from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
+from fcgrasp.patches import DEFAULT_PATCH_ANGLE, reduced_mu, surface_contact
+from fcgrasp.pieces import JOIN_GAP
+from fcgrasp.planner import plan
+from fcgrasp.urdf import read_urdf
+
+BOX = trimesh.creation.box(extents=(0.04, 0.04, 0.04))
+
+
+def _write_urdf(tmp_path, body: str, name: str = "object.urdf"):
+    path = tmp_path / name
+    path.write_text(f'<robot name="r">{body}</robot>')
+    return path
+
+
+def _mesh_link(scale="1 1 1", origin='xyz="0 0 0" rpy="0 0 0"', inertial=""):
+    return (
+        f'<link name="l">{inertial}<collision><origin {origin}/><geometry>'
+        f'<mesh filename="box.obj" scale="{scale}"/></geometry></collision></link>'
+    )
+
+
+# --- URDF --------------------------------------------------------------------------------------
+
+
+def test_a_urdf_gives_its_mesh_scaled_and_placed_and_its_inertial_origin(tmp_path):
+    BOX.export(tmp_path / "box.obj")
+    inertial = '<inertial><origin xyz="0.1 0 0.001"/><mass value="0.25"/></inertial>'
+    origin = 'xyz="0.1 0 0" rpy="0 0 1.5707963267948966"'
+    path = _write_urdf(tmp_path, _mesh_link("2 1 1", origin, inertial))
+    urdf = read_urdf(path)
+    assert urdf.mass == 0.25 and urdf.geometry == "collision"
+    polyhedron = load_polyhedron(path)
+    # x scaled by 2 (8 cm), then turned a quarter about z: 8 cm along y, moved 10 cm along x.
+    lo, hi = polyhedron.bounds
+    np.testing.assert_allclose(hi - lo, [0.04, 0.08, 0.04], atol=1e-9)
+    np.testing.assert_allclose((hi + lo) / 2, [0.1, 0.0, 0.0], atol=1e-9)
+    np.testing.assert_allclose(polyhedron.center_of_mass, [0.1, 0.0, 0.001])
+    assert len(polyhedron.faces) == 6
+
+
+@pytest.mark.parametrize(
+    "body, message",
+    [
+        ('<link name="a"/><link name="b"/>', "the URDF has 2 links; an object URDF has exactly"),
+        ('<link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual></link>',
+         "the link's visual geometry is a box, not a mesh"),
+        ('<link name="a"/>', "the link has no collision or visual mesh"),
+        (_mesh_link(scale="1 0 1"), "the collision mesh scale must be positive"),
+        (_mesh_link(inertial='<inertial><origin xyz="1 0 0"/></inertial>'),
+         "the <inertial> origin [1.0, 0.0, 0.0] m lies outside the mesh"),
+    ],
+)  # fmt: skip
+def test_urdf_errors_say_what_is_wrong(tmp_path, body, message):
+    BOX.export(tmp_path / "box.obj")
+    with pytest.raises(MeshError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        load_polyhedron(_write_urdf(tmp_path, body))
+
+
+# --- pieces ------------------------------------------------------------------------------------
+
+
+def _two_cubes(gap: float) -> trimesh.Trimesh:
+    first = trimesh.creation.box(extents=(0.05, 0.05, 0.05))
+    second = first.copy()
+    second.apply_translation([0.05 + gap, 0.0, 0.0])
+    return trimesh.util.concatenate([first, second])
+
+
+def test_two_cubes_touching_face_to_face_are_one_box():
+    # A 10 x 5 x 5 cm box in two pieces 1 um apart: after the join, its 6 faces.
+    joined = polyhedron_from_arrays(*_arrays(_two_cubes(1e-6)))
+    assert joined.pieces == 2 and len(joined.faces) == 6
+    assert joined.volume == pytest.approx(0.1 * 0.05 * 0.05, rel=2e-3)
+
+
+@settings(max_examples=15, deadline=None)
+@given(gap=st.floats(1e-7, 0.9 * JOIN_GAP))
+def test_pieces_closer_than_the_join_gap_are_joined(gap):
+    size = 0.1 + gap * 0.1
+    joined = polyhedron_from_arrays(*_arrays(_two_cubes(gap * size)))
+    assert joined.pieces == 2 and len(joined.faces) == 6
+
+
+def test_pieces_sharing_vertices_with_other_triangulations_are_a_clear_error():
+    # Exactly touching cubes: merged, their wall's corners are shared, its diagonals differ.
+    with pytest.raises(MeshError, match="pieces touch along edges that more than two triangles"):
+        polyhedron_from_arrays(*_arrays(_two_cubes(0.0)))
+
+
+def test_pieces_apart_are_an_error_naming_the_gap():
+    with pytest.raises(MeshError, match=r"2 pieces that do not join .* lie 1 mm from the others"):
+        polyhedron_from_arrays(*_arrays(_two_cubes(0.001)))
+
+
+# --- planar patches ----------------------------------------------------------------------------
+
+
+def test_reduced_mu_by_hand():
+    # atan 0.5 = 26.565 deg; less 10 deg: tan 16.565 deg = 0.29745.
+    assert reduced_mu(0.5, math.radians(10)) == pytest.approx(0.297449, abs=1e-6)
+    assert reduced_mu(0.5, 0.0) == 0.5
+    assert reduced_mu(0.1, math.radians(10)) == 0.0  # atan 0.1 = 5.7 deg: no cone left
+
+
+def test_a_tessellated_cylinder_becomes_patches_within_the_angle():
+    # 96 sections, 3.75 deg apart: at 10 deg a patch takes at most 5 sections (its normals
+    # within 7.5 deg of its middle one), so 96 / 5 -> at least 20 side patches.
+    cylinder = trimesh.creation.cylinder(radius=0.04, height=0.08, sections=96)
+    polyhedron = polyhedron_from_arrays(*_arrays(cylinder))
+    assert polyhedron.patch_angle == DEFAULT_PATCH_ANGLE
+    sides = [face for face in polyhedron.faces if abs(face.normal[2]) < 0.5]
+    assert 20 <= len(sides) <= 48
+    for face in polyhedron.faces:
+        normals = -trimesh.triangles.normals(face.triangles)[0]
+        assert (normals @ face.normal).min() >= math.cos(DEFAULT_PATCH_ANGLE) - 1e-12
+        offsets = face.triangles.reshape(-1, 3) @ face.normal - face.offset
+        assert np.abs(offsets).max() <= polyhedron.patch_distance + 1e-12
+    exact = polyhedron_from_arrays(*_arrays(cylinder), patch_angle=0.0)
+    assert len(exact.faces) == 98
+
+
+def test_a_few_face_polyhedron_keeps_its_exact_faces():
+    prism = trimesh.creation.cylinder(radius=0.04, height=0.08, sections=12)
+    assert len(polyhedron_from_arrays(*_arrays(prism)).faces) == 14  # 12 sides + 2 caps
+
+
+def test_surface_contact_moves_along_the_patch_normal_onto_its_triangle():
+    # Two triangles folded 10 deg about the y axis; patch normal +z (inward), point at x = 0.5.
+    tilt = math.radians(10)
+    flat = [[0, 0, 0], [-1, 0, 0], [0, 1, 0]]  # winding: outward normal -z
+    up = [[0, 0, 0], [0, 1, 0], [math.cos(tilt), 0, math.sin(tilt)]]
+    triangles = np.array([flat, up], dtype=float)
+    point, normal = surface_contact(triangles, np.array([0.0, 0.0, 1.0]), np.array([0.5, 0.2, 0.0]))
+    np.testing.assert_allclose(point, [0.5, 0.2, 0.5 * math.tan(tilt)], atol=1e-12)
+    np.testing.assert_allclose(normal, [-math.sin(tilt), 0.0, math.cos(tilt)], atol=1e-12)
+
+
+def test_the_unreduced_mu_claims_closure_that_the_true_normals_deny():
+    # Three contacts round a triangle's sides in a plane, each patch normal pointing at the
+    # centre: force-closure at mu = 0.2 with the patch normals. The true normals lean 12 deg
+    # the same way round (a twist of the surface under each patch): the cones, 11.3 deg wide,
+    # no longer hold the torque about z. The reduced mu' = tan(11.3 - 12 deg) = 0 claims nothing.
+    mu, lean = 0.2, math.radians(12)
+    angles = np.radians([90, 210, 330])
+    points = 0.03 * np.column_stack([np.cos(angles), np.sin(angles), np.zeros(3)])
+    patch = -points / np.linalg.norm(points, axis=1, keepdims=True)
+    turn = np.array([[math.cos(lean), -math.sin(lean), 0], [math.sin(lean), math.cos(lean), 0],
+                     [0, 0, 1]])  # fmt: skip
+    true = patch @ turn.T
+    centre = np.zeros(3)
+    points3 = np.vstack([points, [[0, 0, 0.01], [0, 0, -0.01]]])
+    normals_patch = np.vstack([patch, [[0, 0, -1], [0, 0, 1]]])
+    normals_true = np.vstack([true, [[0, 0, -1], [0, 0, 1]]])
+    claimed = check_force_closure(points3, normals_patch, mu, centre, 0.03)
+    actual = check_force_closure(points3, normals_true, mu, centre, 0.03)
+    assert claimed.force_closure and not actual.force_closure
+    assert reduced_mu(mu, lean) == 0.0
+
+
+# --- contactable faces and the fingertip radius --------------------------------------------------
+
+
+def test_no_contact_lower_than_the_fingertip_radius_above_the_table():
+    # A 10 x 6 x 2.4 cm slab lying flat: with a 1 cm fingertip its sides keep z >= 1 cm.
+    slab = trimesh.creation.box(extents=(0.10, 0.06, 0.024))
+    slab.apply_translation([0, 0, 0.012])
+    polyhedron = polyhedron_from_arrays(*_arrays(slab))
+    result = plan(polyhedron, 0.5, security_distance=0.002, tip_radius=0.01)
+    assert result.grasps
+    assert result.grasps[0].points[:, 2].min() >= 0.01 + 0.002 - 1e-9
+    low = plan(polyhedron, 0.5, security_distance=0.002, tip_radius=0.03)
+    assert not low.grasps
+    assert "lower than the fingertip radius (30 mm) above the table" in low.reason
+
+
+def test_random_urdfs_objects_plan_with_grasps_verified_on_the_true_mesh():
+    pybullet_data = pytest.importorskip("pybullet_data")
+    for name in ("009", "023", "100"):
+        path = os.path.join(pybullet_data.getDataPath(), "random_urdfs", name, f"{name}.urdf")
+        polyhedron = load_polyhedron(path)
+        result = plan(polyhedron, 0.5, tip_radius=0.01)
+        assert result.grasps, (name, result.reason)
+        grasp = result.grasps[0]
+        _, distance, _ = trimesh.proximity.closest_point(polyhedron.mesh, grasp.points)
+        assert distance.max() < 1e-7
+        closure = check_force_closure(
+            grasp.points, grasp.normals, 0.5, polyhedron.center_of_mass, polyhedron.torque_scale
+        )
+        assert closure.force_closure
+
+
+def _arrays(mesh):
+    return np.asarray(mesh.vertices), np.asarray(mesh.faces)
