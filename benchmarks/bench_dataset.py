@@ -57,6 +57,9 @@ def plan_one(job: tuple[str, float, float, float]) -> dict:
         row.update(outcome="timeout", reason=f"more than {timeout:g} s of CPU")
     except FcgraspError as error:
         row.update(outcome="refused", reason=_general(str(error)))
+    except Exception as error:  # an internal failure: counted, named, and the batch goes on
+        row.update(outcome="crashed", reason=f"{type(error).__name__}: {_general(str(error))}")
+        print(f"{row['object']}: crashed: {error}", flush=True)
     else:
         row["faces"] = len(result.polyhedron.contactable_faces)
         if result.grasps:
@@ -127,7 +130,7 @@ def summarise(rows: list[dict], wall: float, jobs: int) -> str:
     counts = collections.Counter(row["outcome"] for row in rows)
     total = len(rows)
     lines = ["| outcome | objects | share |", "|---|---|---|"]
-    for outcome in ("grasp", "no grasp", "refused", "timeout"):
+    for outcome in ("grasp", "no grasp", "refused", "timeout", "crashed"):
         lines.append(f"| {outcome} | {counts[outcome]} | {100 * counts[outcome] / total:.1f} % |")
     grasped = [row for row in rows if row["outcome"] == "grasp"]
     failed_recheck = sum(1 for row in grasped if not row["rechecked"])

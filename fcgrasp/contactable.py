@@ -58,7 +58,7 @@ def _region(face: Face):
     """The face's polygon in its 2-D frame, made valid; rings of fewer than 3 points left out."""
     from shapely.geometry import Polygon
 
-    if len(face.vertices) < 3:
+    if len(face.vertices) < 3 or not np.isfinite(face.normal).all():
         return Polygon()
     holes = [face.to_2d(hole) for hole in face.holes if len(hole) >= 3]
     region = Polygon(face.to_2d(face.vertices), holes)

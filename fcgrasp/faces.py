@@ -205,8 +205,25 @@ def build_patch_faces(
     for face_id in np.flatnonzero((exact_per_patch > 1) | has_sliver).tolist():
         members = np.flatnonzero(patch_labels == face_id)
         solid = members[~sliver[members]]
+        if not len(solid) or not np.isfinite(faces[face_id].normal).all():
+            # an island of slivers: no reliable normal, no area, no contact
+            faces[face_id] = _sliver_face(face_id, triangles[members])
+            continue
         faces[face_id] = patch_face(face_id, triangles[members], normals[solid], faces[face_id])
     return tuple(faces)
+
+
+def _sliver_face(face_id: int, triangles: np.ndarray) -> Face:
+    """A face of slivers only: the normal of its largest cross product (+z if none), zero area;
+    the planner finds no room on it (fcgrasp.contactable)."""
+    cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    largest = cross[int(np.argmax(np.linalg.norm(cross, axis=1)))]
+    length = float(np.linalg.norm(largest))
+    normal = -largest / length if length > 0 else np.array([0.0, 0.0, 1.0])
+    centroid = triangles.reshape(-1, 3).mean(axis=0)
+    return Face(
+        face_id, triangles[0], (), normal, 0.0, centroid, float(normal @ centroid), triangles
+    )
 
 
 def patch_face(face_id: int, triangles: np.ndarray, normals: np.ndarray, exact: Face) -> Face:
@@ -220,8 +237,11 @@ def patch_face(face_id: int, triangles: np.ndarray, normals: np.ndarray, exact: 
     from shapely.ops import unary_union
 
     probe = Face(face_id, exact.vertices, (), exact.normal, 0.0, exact.centroid, 0.0, triangles)
-    flat = [ShapelyPolygon(probe.to_2d(corners)) for corners in triangles]
+    projected = [probe.to_2d(corners) for corners in triangles]
+    flat = [ShapelyPolygon(p) for p in projected if np.isfinite(p).all()]
     region = unary_union([p for p in flat if p.area > 0]).buffer(0)
+    if region.is_empty:
+        return _sliver_face(face_id, triangles)
     if region.geom_type == "MultiPolygon":
         region = max(region.geoms, key=lambda part: part.area)
     to_3d = probe.affine

@@ -217,7 +217,9 @@ def polyhedron_from_arrays(
     if patch_angle is None:
         patch_angle = DEFAULT_PATCH_ANGLE if labels.max() + 1 > AUTO_PATCH_FACES else 0.0
     patch_labels = merge_patches(mesh, labels, patch_angle, distance)
-    faces = build_patch_faces(mesh, labels, patch_labels)
+    faces = tuple(
+        _without_degenerate_holes(f) for f in build_patch_faces(mesh, labels, patch_labels)
+    )
     _warn_bent_faces(faces, patch_labels, mesh, source, size, angle_tolerance)
     vertices = np.array(mesh.vertices)
     return Polyhedron(
@@ -233,6 +235,12 @@ def polyhedron_from_arrays(
         patch_distance=distance,
         pieces=pieces,
     )
+
+
+def _without_degenerate_holes(face):
+    """The face without holes of fewer than 3 corners (slivers a union leaves in a wall)."""
+    holes = tuple(hole for hole in face.holes if len(hole) >= 3)
+    return face if len(holes) == len(face.holes) else dataclasses.replace(face, holes=holes)
 
 
 def _patch_distance(patch_distance, size: float) -> float:
