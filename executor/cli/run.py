@@ -3,7 +3,9 @@
 Writes DIR/plan.json, reach.json, forces.json, result.json, log.jsonl,
 PyBullet's state logs and grasp.png. Exit 0 when the object is held, 1 when it
 is dropped or a stage answers no (no grasp, unreachable, no forces), with the
-reason; 2 on a bad scenario (one line naming the key); 3 when the force QP's
+reason; a line "note: ..." each for what the run did differently from the plain
+stages (the object rested on other faces than ``fcgrasp plan`` takes, grasps skipped
+before the one executed); 2 on a bad scenario (one line naming the key); 3 when the force QP's
 solvers fail on a problem that has forces (an internal failure).
 """
 
@@ -45,5 +47,7 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     outcome = run_scenario(scenario, args.out)
     print(summary_line(scenario.name, outcome))
+    for note in outcome.result.get("notes", []):
+        print(f"note: {note}")
     print(f"files in {args.out}")
     return outcome.code

@@ -1,8 +1,8 @@
 """Scenario files (TOML): the object, the planner's and hand's settings, the execution.
 
 Every key, unit and default is in docs/scenarios.md. Paths are relative to the
-scenario file. Any problem (missing ``object.mesh``, an unknown key, a wrong
-type, a missing file) is an :class:`InputError` naming the key.
+scenario file. Any problem (neither or both of ``object.mesh`` and ``object.urdf``,
+an unknown key, a wrong type, a missing file) is an :class:`InputError` naming the key.
 """
 
 from __future__ import annotations
@@ -43,6 +43,7 @@ _NUMBER = (int, float)
 _SCHEMA: dict[str, dict[str, tuple]] = {
     "object": {
         "mesh": (str,),
+        "urdf": (str,),
         "scale": _NUMBER,
         "mass": _NUMBER,
         "mu": _NUMBER,
@@ -66,9 +67,12 @@ _DISTURBANCE = {"force": (list,), "torque": (list,), "start": _NUMBER, "duration
 
 @dataclass(frozen=True)
 class Scenario:
-    """A parsed scenario: SI units, paths resolved; ``mass`` None = volume x 700 kg/m³.
+    """A parsed scenario: SI units, paths resolved; ``mass`` None = the URDF's ``<inertial>``
+    mass for an ``object.urdf`` that gives one, else volume x 700 kg/m³.
 
-    ``angle_tolerance`` is in radians (the file gives degrees); None = the loader's default.
+    ``mesh`` is the object's file, a mesh or (``mesh_key`` "object.urdf") an object URDF;
+    ``urdf`` is the hand's. ``angle_tolerance`` is in radians (the file gives degrees);
+    None = the loader's default.
     """
 
     path: Path
@@ -85,6 +89,13 @@ class Scenario:
     f_min: float
     f_max: float
     settings: SimSettings
+    mesh_key: str = "object.mesh"
+    """The key that named ``mesh``: "object.mesh" or "object.urdf"."""
+
+    @property
+    def object_urdf(self) -> Path | None:
+        """The object's URDF, None when the scenario gives a mesh."""
+        return self.mesh if self.mesh_key == "object.urdf" else None
 
 
 def _check_type(key: str, value, types: tuple) -> None:
@@ -274,9 +285,7 @@ def load_scenario(path: str | Path) -> Scenario:
         raise InputError(f"{path}: not valid TOML ({error})") from None
     _validate(document)
     obj = document.get("object", {})
-    if "mesh" not in obj:
-        raise InputError(f"{path}: scenario key 'object.mesh' is missing")
-    mesh = _file("object.mesh", (path.parent / obj["mesh"]).resolve())
+    mesh_key, mesh = _object_file(path, obj)
     pose = obj.get("pose", "auto")
     if isinstance(pose, str):
         if pose != "auto":
@@ -359,4 +368,33 @@ def load_scenario(path: str | Path) -> Scenario:
         f_min=f_min,
         f_max=f_max,
         settings=settings,
+        mesh_key=mesh_key,
     )
+
+
+def _object_file(path: Path, obj: dict) -> tuple[str, Path]:
+    """The object's file and the key that names it: exactly one of object.mesh, object.urdf."""
+    given = [key for key in ("mesh", "urdf") if key in obj]
+    if not given:
+        raise InputError(
+            f"{path}: scenario key 'object.mesh' (a mesh file) or 'object.urdf' (an object "
+            "URDF) is missing"
+        )
+    if len(given) == 2:
+        raise InputError(
+            f"{path}: scenario keys 'object.mesh' and 'object.urdf' are both given; "
+            "the object is one file, give one of them"
+        )
+    key = f"object.{given[0]}"
+    file = _file(key, (path.parent / obj[given[0]]).resolve())
+    is_urdf = file.suffix.lower() == ".urdf"
+    if key == "object.urdf" and not is_urdf:
+        raise InputError(
+            f"scenario key 'object.urdf': expected a .urdf file, got {file.name} "
+            "(a mesh goes in 'object.mesh')"
+        )
+    if key == "object.mesh" and is_urdf:
+        raise InputError(
+            f"scenario key 'object.mesh': {file.name} is a URDF; give it as 'object.urdf'"
+        )
+    return key, file

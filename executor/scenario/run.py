@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from executor.json_output import SCHEMA, to_jsonable
 from executor.plans.object_pose import TABLE_TOLERANCE
-from executor.scenario.file import Scenario, check_mass
+from executor.scenario.file import Scenario
 from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.output_dir import make_output_dir
 
@@ -161,74 +161,120 @@ def _pose_values(pose: np.ndarray) -> list[float]:
     return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
 
 
+def reach_one(hand, grasp, pose, scene, settings=None):
+    """The reach report of one candidate and, with ``settings`` (SimSettings), its approach.
+
+    A reachable grasp must also be approachable: every finger can open at least
+    ``settings.approach_gap`` out of its contact along a collision-free path
+    (executor/reaching/approach.py); one that cannot is reported unreachable with that
+    reason. Returns (report, approach or None).
+    """
+    from executor.reaching.approach import retract
+    from executor.reaching.reach import assess
+
+    report = assess(hand, grasp, pose, scene)
+    approach = None
+    if report.reachable and settings is not None:
+        approach = retract(
+            hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
+            settings.approach_gap, scene,
+        )  # fmt: skip
+        if not approach.ok:
+            report = replace(report, reachable=False, reason=approach.reason)
+    return report, approach
+
+
 def reach_and_approach(hand, plan, pose_values, settings=None):
     """The first reachable grasp of :func:`executor.reaching.reach.candidates` that can be
-    approached.
+    approached (:func:`reach_one`).
 
-    With ``settings`` (SimSettings) a reachable grasp must also be approachable:
-    every finger can open at least ``settings.approach_gap`` out of its contact
-    along a collision-free path (executor/reaching/approach.py); one that cannot is
-    reported unreachable with that reason and the next candidate is tried.
     Returns (chosen report or None, every report, the grasp used (fingers
     possibly swapped), the chosen grasp's approach or None).
     """
-    from executor.reaching.approach import retract
-    from executor.reaching.reach import assess, candidates, scene_for
+    from executor.reaching.reach import candidates, scene_for
 
     pose, scene = scene_for(plan, pose_values)  # the run's mesh: from_planner keeps it
     tried = []
     for grasp in candidates(plan):
-        report = assess(hand, grasp, pose, scene)
-        approach = None
-        if report.reachable and settings is not None:
-            approach = retract(
-                hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
-                settings.approach_gap, scene,
-            )  # fmt: skip
-            if not approach.ok:
-                report = replace(report, reachable=False, reason=approach.reason)
+        report, approach = reach_one(hand, grasp, pose, scene, settings)
         tried.append(report)
         if report.reachable:
             return report, tried, grasp, approach
     return None, tried, None, None
 
 
+def upright(pose: np.ndarray) -> bool:
+    """Whether T_WO keeps the object frame's +z vertical (within 1 deg): then heights above
+    the table are the mesh's own heights above its lowest point, as the planner measures
+    them for the fingertip radius."""
+    return bool(pose[2, 2] > math.cos(math.radians(1.0)))
+
+
+def support_note(scenario: Scenario, run: tuple[int, ...], standing: tuple[int, ...]) -> str:
+    """The note that a run rests the object on other faces than ``fcgrasp plan`` would."""
+    why = "its most stable resting pose" if scenario.pose is None else "the scenario's pose"
+    return (
+        f"the run rests the object on face(s) {list(run)} (object.pose: {why}), not on "
+        f"face(s) {list(standing)} on which its mesh stands as given and which a plain "
+        "'fcgrasp plan' takes as the support: the grasps differ from that plan's"
+    )
+
+
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed)."""
     from executor.forces.disturbance_margin import disturbance_loads, warn_unresisted
     from executor.forces.problem import ForceProblem
-    from executor.forces.solve import solve_forces
-    from executor.forces.torques import grasp_torques
     from executor.hand.model import default_hand, load_hand
     from executor.plans.reader import from_planner
     from executor.reaching.report import document as reach_document
-    from executor.sim.object_body import WOOD_DENSITY, mass_properties
+    from executor.scenario.choice import choose, label
+    from executor.scenario.object_mass import run_mass, warn_urdf_inertia
+    from executor.sim.object_body import mass_properties
     from executor.sim.run_loop import simulate
     from executor.sim.types import GraspToExecute
     from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
     from fcgrasp.report import plan_document
+    from fcgrasp.urdf import read_urdf
 
     started = time.perf_counter()
     angle = (
         DEFAULT_ANGLE_TOLERANCE if scenario.angle_tolerance is None else scenario.angle_tolerance
     )
-    with scenario_key("object.mesh"):
+    with scenario_key(scenario.mesh_key):
+        urdf = None if scenario.object_urdf is None else read_urdf(scenario.object_urdf)
         polyhedron = load_polyhedron(scenario.mesh, scale=scenario.scale, angle_tolerance=angle)
     with scenario_key("hand.urdf"):  # before the output directory, as every bad input
         hand = default_hand() if scenario.urdf is None else load_hand(scenario.urdf)
     pose = object_pose(scenario, polyhedron)  # an explicit pose is checked against the table
+    standing = tuple(polyhedron.support_faces)  # the mesh as it stands: fcgrasp plan's
     support = support_faces_at(polyhedron, pose, tolerance=TABLE_TOLERANCE)
     polyhedron = polyhedron.with_support_faces(support)
-    mass = scenario.mass
-    if mass is None:  # checked before the output exists, as the scenario's own mass is
-        volume = polyhedron.mesh.volume
-        mass = check_mass(volume * WOOD_DENSITY, f"the default mass ({volume:.4g} m^3 of wood)")
+    # checked before the output exists, as the scenario's own mass is
+    mass, mass_source = run_mass(scenario, polyhedron, urdf)
+    properties = mass_properties(
+        polyhedron.mesh, mass, None if urdf is None else polyhedron.center_of_mass
+    )
     out = make_output_dir(out, "output directory")
     clear_run_files(out)
+    warn_urdf_inertia(urdf, properties, scenario.scale, scenario.name)
     timing: dict[str, float] = {}
     result: dict = {"scenario": str(scenario.path), "name": scenario.name, "held": False}
+    notes: list[str] = []
+    if set(support) != set(standing):
+        notes.append(support_note(scenario, support, standing))
+    # The planner measures the fingertip radius above the mesh's lowest point; that is the
+    # table only when the object stands upright. Turned over, the choice checks it instead.
+    tip_radius = hand.tip_radius if upright(pose) else 0.0
+    if not upright(pose):
+        notes.append(
+            f"the run's pose turns the object over: the fingertip radius "
+            f"({hand.tip_radius * 1e3:.3g} mm) is checked against each planned contact's "
+            "height above the table, not by the planner"
+        )
+    result["support_faces"] = {"run": list(support), "as_it_stands": list(standing)}
+    result["notes"] = notes
 
     def finish(reason: str | None, stage: str, held: bool = False, code: int | None = None):
         result.update(held=held, reason=reason, stage=stage, timing=timing)
@@ -237,30 +283,52 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         return RunOutcome(code, held, reason, result)
 
     planned = plan(
-        polyhedron, scenario.mu, top_k=scenario.top_k, security_distance=scenario.security_distance
-    )
+        polyhedron, scenario.mu, top_k=scenario.top_k,
+        security_distance=scenario.security_distance, tip_radius=tip_radius,
+    )  # fmt: skip
     plan_doc = {"schema": SCHEMA, **plan_document(planned, scale=scenario.scale)}
     _write(out / "plan.json", plan_doc)
     timing["plan"] = time.perf_counter() - started
-    result.update(mass=mass, mu=scenario.mu, object_pose=pose)
+    result.update(mass=mass, mass_source=mass_source, mu=scenario.mu, object_pose=pose)
+    result["tip_radius"] = hand.tip_radius
     if not planned.grasps:
         return finish(f"no grasp: {planned.reason}", "plan")
 
     t = time.perf_counter()
-    chosen, tried, grasp, approach = reach_and_approach(
-        hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings
+    gravity = pose[:3, :3].T @ np.array([0.0, 0.0, -9.81])
+
+    def problem_for(grasp):
+        return ForceProblem(
+            grasp.points, grasp.normals, scenario.mu, polyhedron.center_of_mass, mass=mass,
+            gravity=gravity, f_min=scenario.f_min, f_max=scenario.f_max,
+        )  # fmt: skip
+
+    lowest = float(np.min(polyhedron.vertices @ pose[2, :3] + pose[2, 3]))
+    choice = choose(
+        hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings,
+        problem_for, hand.tip_radius, lowest,
     )  # fmt: skip
-    reach_doc = reach_document(hand, chosen, tried, pin.SE3(pose[:3, :3], pose[:3, 3]))
-    reach_doc["tried_swapped"] = [r.fingers_swapped for r in tried]  # schema 1 readers
+    chosen, grasp, approach = choice.report, choice.grasp, choice.approach
+    solution = choice.solution
+    world = pin.SE3(pose[:3, :3], pose[:3, 3])
+    no_reach = "no grasp was tried: every grasp's forces are infeasible (result.json 'skipped')"
+    reach_doc = reach_document(hand, chosen, choice.tried, world, no_grasp=no_reach)
+    reach_doc["tried_swapped"] = [r.fingers_swapped for r in choice.tried]  # schema 1 readers
     reach_doc["approach"] = None if approach is None else approach.as_dict()
     _write(out / "reach.json", reach_doc)
-    timing["reach"] = time.perf_counter() - t
-    if chosen is None:
-        reasons = "; ".join(
-            f"grasp {r.grasp_index}{' swapped' if r.fingers_swapped else ''}: {r.reason}"
-            for r in tried
-        )
-        return finish(f"unreachable: {reasons}", "reach")
+    result["skipped"] = choice.skipped
+    loads = []
+    if chosen is not None:
+        normal = np.array([finger.f_normal for finger in solution.fingers])
+        disturbances = scenario.settings.disturbances
+        loads = disturbance_loads(choice.problem, normal, pose[:3, :3], disturbances)
+    if solution is not None:
+        forces_doc = {**solution.as_dict(), "capacity": None, "disturbances": loads}
+        _write(out / "forces.json", forces_doc)
+    timing["reach"] = time.perf_counter() - t  # with the force QP of every candidate
+    if choice.stop is not None:
+        stage, reason, code = choice.stop
+        return finish(reason, stage, code=code)
     result["grasp"] = {
         "index": grasp.index,
         "fingers_swapped": grasp.fingers_swapped,
@@ -270,37 +338,18 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
             for i in range(3)
         ],
     }
-
-    t = time.perf_counter()
-    gravity = pose[:3, :3].T @ np.array([0.0, 0.0, -9.81])
-    problem = ForceProblem(
-        grasp.points, grasp.normals, scenario.mu, polyhedron.center_of_mass, mass=mass,
-        gravity=gravity, f_min=scenario.f_min, f_max=scenario.f_max,
-    )  # fmt: skip
-    solution = solve_forces(problem)
-    loads = []
-    if solution.ok:
-        normal = np.array([finger.f_normal for finger in solution.fingers])
-        disturbances = scenario.settings.disturbances
-        loads = disturbance_loads(problem, normal, pose[:3, :3], disturbances)
-    _write(out / "forces.json", {**solution.as_dict(), "capacity": None, "disturbances": loads})
-    timing["forces"] = time.perf_counter() - t
-    if not solution.ok:
-        return finish(
-            f"forces {solution.status}: {solution.reason}", "forces", code=solution.exit_code
+    if choice.skipped:
+        executed = label({"grasp": grasp.index, "fingers_swapped": grasp.fingers_swapped})
+        notes.append(
+            f"executed {executed} after skipping "
+            + ", ".join(f"{label(entry)} ({entry['stage']})" for entry in choice.skipped)
         )
-    torques = grasp_torques(hand, chosen.q, solution, pin.SE3(pose[:3, :3], pose[:3, 3]))
-    result["torques"] = torques.as_dict()
-    if not torques.within_limits:
-        return finish(
-            f"infeasible: joint {torques.worst_joint} needs more than its effort limit", "forces"
-        )
+    result["torques"] = choice.torques.as_dict()
 
     warn_unresisted(loads, scenario.name)  # before the run that may then drop the object
     t = time.perf_counter()
-    mesh = polyhedron.mesh
     to_execute = GraspToExecute(
-        mesh, mass_properties(mesh, mass), scenario.mu, pose, chosen.q,
+        polyhedron.mesh, properties, scenario.mu, pose, chosen.q,
         solution.forces, grasp.points, grasp.normals, approach,
     )  # fmt: skip
     cache = cache_dir if cache_dir is not None else scenario.path.parent / ".cache"

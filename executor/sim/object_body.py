@@ -72,14 +72,26 @@ class MassProperties:
         return transform
 
 
-def mass_properties(mesh: trimesh.Trimesh, mass: float) -> MassProperties:
-    """Uniform-density mass properties of a closed mesh scaled to ``mass``."""
+def mass_properties(
+    mesh: trimesh.Trimesh, mass: float, center_of_mass: np.ndarray | None = None
+) -> MassProperties:
+    """Uniform-density mass properties of a closed mesh scaled to ``mass``.
+
+    ``center_of_mass`` (object frame; None: the solid's centroid) moves the centre of
+    mass, as an object URDF's ``<inertial>`` origin does; the inertia is then the
+    uniform solid's about that point (parallel axes: I_c + m (|d|² 1 − d dᵀ), d the
+    offset), which is positive definite wherever the point lies.
+    """
     volume = float(mesh.volume)
     inertia = np.asarray(mesh.moment_inertia, dtype=float) * (mass / (mesh.mass or volume))
+    centroid = np.asarray(mesh.center_mass, float)
+    center = centroid if center_of_mass is None else np.asarray(center_of_mass, float)
+    offset = center - centroid
+    inertia = inertia + mass * (offset @ offset * np.eye(3) - np.outer(offset, offset))
     moments, axes = np.linalg.eigh(0.5 * (inertia + inertia.T))
     if np.linalg.det(axes) < 0:
         axes[:, 2] *= -1.0
-    return MassProperties(float(mass), np.asarray(mesh.center_mass, float), axes, moments)
+    return MassProperties(float(mass), center, axes, moments)
 
 
 def _is_convex(mesh: trimesh.Trimesh) -> bool:
