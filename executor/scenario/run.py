@@ -213,10 +213,14 @@ def upright(pose: np.ndarray) -> bool:
 def support_note(scenario: Scenario, run: tuple[int, ...], standing: tuple[int, ...]) -> str:
     """The note that a run rests the object on other faces than ``fcgrasp plan`` would."""
     why = "its most stable resting pose" if scenario.pose is None else "the scenario's pose"
+    given = (
+        f"not on face(s) {list(standing)}, on which its mesh stands as given"
+        if standing
+        else "while its mesh as given stands on no face (an edge or a corner is lowest)"
+    )
     return (
-        f"the run rests the object on face(s) {list(run)} (object.pose: {why}), not on "
-        f"face(s) {list(standing)} on which its mesh stands as given and which a plain "
-        "'fcgrasp plan' takes as the support: the grasps differ from that plan's"
+        f"the run rests the object on face(s) {list(run)} (object.pose: {why}), {given}; "
+        "a plain 'fcgrasp plan' takes the mesh as it stands, so its grasps may differ"
     )
 
 
