@@ -134,7 +134,9 @@ def test_the_body_takes_the_urdfs_centre_of_mass_and_the_solids_inertia_about_it
     solid = m / 12 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
     np.testing.assert_allclose(np.sort(centred.principal_moments), np.sort(solid), rtol=1e-9)
     np.testing.assert_allclose(
-        np.sort(moved.principal_moments), np.sort(solid + [0, m * d * d, m * d * d]), rtol=1e-9
+        np.sort(moved.principal_moments),
+        np.sort(solid + np.array([0, m * d * d, m * d * d])),
+        rtol=1e-9,
     )
 
 
