@@ -377,8 +377,8 @@ def _object_file(path: Path, obj: dict) -> tuple[str, Path]:
     given = [key for key in ("mesh", "urdf") if key in obj]
     if not given:
         raise InputError(
-            f"{path}: scenario key 'object.mesh' (a mesh file) or 'object.urdf' (an object "
-            "URDF) is missing"
+            f"{path}: scenario key 'object.mesh' is missing (a mesh file; or 'object.urdf', "
+            "an object URDF)"
         )
     if len(given) == 2:
         raise InputError(

@@ -69,7 +69,7 @@ def test_object_urdf_is_the_objects_file(tmp_path):
     ("lines", "message"),
     [
         ('urdf = "box.urdf"\nmesh = "box.obj"', "'object.mesh' and 'object.urdf' are both given"),
-        ("mu = 0.5", "'object.mesh' (a mesh file) or 'object.urdf' (an object URDF) is missing"),
+        ("mu = 0.5", "'object.mesh' is missing (a mesh file; or 'object.urdf', an object URDF)"),
         ('urdf = "box.obj"', "scenario key 'object.urdf': expected a .urdf file, got box.obj"),
         ('mesh = "box.urdf"', "scenario key 'object.mesh': box.urdf is a URDF"),
         ('urdf = "none.urdf"', "scenario key 'object.urdf': no such file"),
