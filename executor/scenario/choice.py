@@ -8,7 +8,7 @@ then with fingers 1 and 2 swapped, then the next grasp. For each, in that order:
    mesh does; this catches a pose that turns it over, docs/execution.md);
 2. the force QP (cheap, and independent of the hand's joints): infeasible forces skip
    the candidate, so a grasp the hand cannot hold never costs an IK solve;
-3. reach and approach (:func:`executor.scenario.run.reach_one`);
+3. reach and approach (:func:`reach_one`);
 4. the joint torques τ = Jᵀf within the effort limits.
 
 The first candidate through all four is executed; every one skipped before it is
@@ -75,7 +75,6 @@ def choose(
     from executor.forces.solve import solve_forces
     from executor.forces.torques import grasp_torques
     from executor.reaching.reach import candidates, scene_for
-    from executor.scenario.run import reach_one
 
     pose, scene = scene_for(plan, pose_values)
     transform = pose.homogeneous
@@ -135,3 +134,26 @@ def stop_reason(skipped: list[dict]) -> tuple[str, str, int]:
         else ""
     )
     return "forces", f"{first['reason']}{tail}", 1
+
+
+def reach_one(hand, grasp, pose, scene, settings=None):
+    """The reach report of one candidate and, with ``settings`` (SimSettings), its approach.
+
+    A reachable grasp must also be approachable: every finger can open at least
+    ``settings.approach_gap`` out of its contact along a collision-free path
+    (executor/reaching/approach.py); one that cannot is reported unreachable with that
+    reason. Returns (report, approach or None).
+    """
+    from executor.reaching.approach import retract
+    from executor.reaching.reach import assess
+
+    report = assess(hand, grasp, pose, scene)
+    approach = None
+    if report.reachable and settings is not None:
+        approach = retract(
+            hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
+            settings.approach_gap, scene,
+        )  # fmt: skip
+        if not approach.ok:
+            report = replace(report, reachable=False, reason=approach.reason)
+    return report, approach

@@ -14,7 +14,7 @@ import json
 import math
 import time
 from contextlib import contextmanager
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -161,37 +161,15 @@ def _pose_values(pose: np.ndarray) -> list[float]:
     return [*pose[:3, 3].tolist(), *pin.rpy.matrixToRpy(pose[:3, :3]).tolist()]
 
 
-def reach_one(hand, grasp, pose, scene, settings=None):
-    """The reach report of one candidate and, with ``settings`` (SimSettings), its approach.
-
-    A reachable grasp must also be approachable: every finger can open at least
-    ``settings.approach_gap`` out of its contact along a collision-free path
-    (executor/reaching/approach.py); one that cannot is reported unreachable with that
-    reason. Returns (report, approach or None).
-    """
-    from executor.reaching.approach import retract
-    from executor.reaching.reach import assess
-
-    report = assess(hand, grasp, pose, scene)
-    approach = None
-    if report.reachable and settings is not None:
-        approach = retract(
-            hand, report.q, grasp.normals @ pose.rotation.T, settings.open_distance,
-            settings.approach_gap, scene,
-        )  # fmt: skip
-        if not approach.ok:
-            report = replace(report, reachable=False, reason=approach.reason)
-    return report, approach
-
-
 def reach_and_approach(hand, plan, pose_values, settings=None):
     """The first reachable grasp of :func:`executor.reaching.reach.candidates` that can be
-    approached (:func:`reach_one`).
+    approached (:func:`executor.scenario.choice.reach_one`).
 
     Returns (chosen report or None, every report, the grasp used (fingers
     possibly swapped), the chosen grasp's approach or None).
     """
     from executor.reaching.reach import candidates, scene_for
+    from executor.scenario.choice import reach_one
 
     pose, scene = scene_for(plan, pose_values)  # the run's mesh: from_planner keeps it
     tried = []
