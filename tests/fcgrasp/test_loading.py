@@ -152,7 +152,7 @@ def test_two_disconnected_bodies(tmp_path, kind):
     vertices = np.vstack([CUBE_VERTICES, CUBE_VERTICES + 3.0])
     triangles = np.vstack([CUBE_TRIANGLES, CUBE_TRIANGLES + 8])
     path = WRITERS[kind](tmp_path / f"two.{kind}", vertices, triangles)
-    apart = r"2 pieces that do not join into one solid: piece 1 \(12 triangles\) is 3\.46e\+03 mm"
+    apart = r"2 pieces that do not join into one solid \(2 bodies\): piece\(s\) [01] lie 3\.46e\+03"
     with pytest.raises(MeshError, match=apart):
         load_polyhedron(path)
 
