@@ -15,8 +15,9 @@ loads neither Pinocchio nor PyBullet.
 
 from __future__ import annotations
 
-from importlib import import_module
 from typing import TYPE_CHECKING
+
+from fcgrasp.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from executor.forces.capacity import CapacityResult, grasp_capacity
@@ -98,15 +99,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    """Import a public name's module when the name is first used (PEP 562)."""
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'executor' has no attribute {name!r}")
-    value = getattr(import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)

@@ -13,10 +13,10 @@ stays cheap (no trimesh, shapely or scipy until a mesh is loaded).
 
 from __future__ import annotations
 
-from importlib import import_module
 from typing import TYPE_CHECKING
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning, InputError, MeshError
+from fcgrasp.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from fcgrasp.closure import ClosureResult, check_force_closure
@@ -54,15 +54,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    """Import a public name's module when the name is first used (PEP 562)."""
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'fcgrasp' has no attribute {name!r}")
-    value = getattr(import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY)

@@ -96,6 +96,5 @@ def _clipped(face: Face, region) -> Face:
 
 
 def _lift(face: Face, ring) -> np.ndarray:
-    """3-D points of a 2-D ring of the face's frame."""
-    points = np.asarray(ring.coords)[:-1]
-    return (face.affine @ np.column_stack([points, np.ones(len(points))]).T).T
+    """3-D points of a 2-D ring of the face's frame (its closing point left out)."""
+    return face.to_3d(np.asarray(ring.coords)[:-1])

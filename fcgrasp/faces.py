@@ -244,11 +244,9 @@ def patch_face(face_id: int, triangles: np.ndarray, normals: np.ndarray, exact: 
         return _sliver_face(face_id, triangles)
     if region.geom_type == "MultiPolygon":
         region = max(region.geoms, key=lambda part: part.area)
-    to_3d = probe.affine
 
     def lift(ring) -> np.ndarray:
-        points = np.asarray(ring.coords)[:-1]
-        return (to_3d @ np.column_stack([points, np.ones(len(points))]).T).T
+        return probe.to_3d(np.asarray(ring.coords)[:-1])
 
     outer = region.exterior if region.exterior.is_ccw else region.exterior.reverse()
     holes = tuple(lift(ring if not ring.is_ccw else ring.reverse()) for ring in region.interiors)
