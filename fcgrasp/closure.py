@@ -22,7 +22,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from fcgrasp.errors import InputError
 from fcgrasp.limits import check_cone_edges, check_mu, normal_lengths, real_number
@@ -149,6 +148,8 @@ def check_force_closure(
     verdict = {"cone_edges": cone_edges, "torque_scale": float(torque_scale)}
     if mu == 0 or np.linalg.matrix_rank(wrenches, tol=1e-10) < 6:
         return ClosureResult(force_closure=False, epsilon=0.0, **verdict)
+    from scipy.spatial import QhullError  # lazily: scipy.spatial takes a second to import
+
     try:
         equations = hull_equations(wrenches)
     except QhullError:
@@ -171,6 +172,8 @@ def hull_equations(points: np.ndarray) -> np.ndarray:
     the convex hull, so its nearest facet gives ε. Otherwise, or when Qhull
     fails, the default (merged) hull decides.
     """
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         equations = ConvexHull(points, qhull_options="Q0").equations
         scale = float(np.abs(points).max())

@@ -11,12 +11,14 @@ import dataclasses
 import numbers
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
-from scipy.spatial import ConvexHull, QhullError
 
 from fcgrasp.errors import InputError, MeshError
+
+if TYPE_CHECKING:  # trimesh and scipy are imported where used: planning needs neither
+    import trimesh
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,6 +129,8 @@ class Polyhedron:
     @cached_property
     def mesh(self) -> trimesh.Trimesh:
         """The triangle mesh as a trimesh object (outward winding)."""
+        import trimesh
+
         return trimesh.Trimesh(self.vertices, self.triangles, process=False)
 
     @cached_property
@@ -137,6 +141,8 @@ class Polyhedron:
     @cached_property
     def hull_facets(self) -> tuple[np.ndarray, np.ndarray]:
         """The convex hull's triangles as (unit outward normals, areas), by Qhull."""
+        from scipy.spatial import ConvexHull, QhullError
+
         try:
             hull = ConvexHull(self.vertices)
         except QhullError as error:  # coplanar vertices: the loader refuses such a mesh
