@@ -35,11 +35,15 @@ def clip(polygon: Polygon, a: float, b: float, c: float) -> Polygon:
     """The part of a convex polygon where ``a x + b y <= c`` (Sutherland–Hodgman, one edge)."""
     if not polygon:
         return []
+    values = [a * x + b * y - c for x, y in polygon]
+    if max(values) <= 0:  # wholly inside: the loop below would copy every vertex
+        return list(polygon)
+    if min(values) > 0:  # wholly outside
+        return []
     out: Polygon = []
     px, py = polygon[-1]
-    dp = a * px + b * py - c
-    for qx, qy in polygon:
-        dq = a * qx + b * qy - c
+    dp = values[-1]
+    for (qx, qy), dq in zip(polygon, values, strict=True):
         if (dp > 0 and dq < 0) or (dp < 0 and dq > 0):
             t = dp / (dp - dq)
             out.append((px + t * (qx - px), py + t * (qy - py)))
@@ -155,17 +159,17 @@ def hull(points: Iterable[Point]) -> Polygon:
     def half(sequence):
         chain: Polygon = []
         for p in sequence:
-            while len(chain) >= 2 and _turn(chain[-2], chain[-1], p) <= 0:
+            px, py = p
+            while len(chain) >= 2:
+                (ox, oy), (ax, ay) = chain[-2], chain[-1]
+                if (ax - ox) * (py - oy) - (ay - oy) * (px - ox) > 0:  # _turn(o, a, p)
+                    break
                 chain.pop()
             chain.append(p)
         return chain
 
     lower, upper = half(unique), half(reversed(unique))
     return lower[:-1] + upper[:-1]
-
-
-def _turn(o: Point, a: Point, b: Point) -> float:
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
 def square(center: Sequence[float], radius: float) -> Polygon:

@@ -33,7 +33,7 @@ import numpy as np
 
 from fcgrasp import convex, planar
 from fcgrasp.frames import FaceMap, PlaneFrame, face_rings
-from fcgrasp.polyhedron import Polyhedron
+from fcgrasp.polyhedron import Polyhedron, cross
 from fcgrasp.selection import FaceSet
 from fcgrasp.tolerances import Tolerances
 
@@ -133,13 +133,14 @@ def _plane_frame(face_set: FaceSet, e_direction: np.ndarray, mu: float):
     usable = np.arctan(mu * np.cos(np.pi / 8))
     if np.arcsin(np.abs(normals @ paper.normal).max()) < usable:
         return paper, ORTHOGONAL_TO_A3
-    tip_normal = np.cross(normals[1] - normals[0], normals[2] - normals[0])
-    if np.linalg.norm(tip_normal) < 1e-9:
+    tip_normal = cross(normals[1] - normals[0], normals[2] - normals[0])
+    length = math.sqrt(tip_normal @ tip_normal)  # np.linalg.norm, without its overhead
+    if length < 1e-9:
         return paper, ORTHOGONAL_TO_A3
-    tip_normal /= np.linalg.norm(tip_normal)
+    tip_normal /= length
     y = n3 - (n3 @ tip_normal) * tip_normal
-    y /= np.linalg.norm(y)
-    x = np.cross(y, tip_normal)
+    y /= math.sqrt(y @ y)
+    x = cross(y, tip_normal)
     return PlaneFrame(x=x if x @ e_direction >= 0 else -x, y=y), PARALLEL_TO_TIP_PLANE
 
 

@@ -1,0 +1,68 @@
+"""The sped-up kernels of fcgrasp.convex give bit for bit what the plain loops they replace gave."""
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from fcgrasp import convex
+
+
+def reference_clip(polygon, a, b, c):
+    """Sutherland–Hodgman for one half-plane, as convex.clip was before its fast paths."""
+    if not polygon:
+        return []
+    out = []
+    px, py = polygon[-1]
+    dp = a * px + b * py - c
+    for qx, qy in polygon:
+        dq = a * qx + b * qy - c
+        if (dp > 0 and dq < 0) or (dp < 0 and dq > 0):
+            t = dp / (dp - dq)
+            out.append((px + t * (qx - px), py + t * (qy - py)))
+        if dq <= 0:
+            out.append((qx, qy))
+        px, py, dp = qx, qy, dq
+    return out
+
+
+def reference_hull(points):
+    """The monotone chain with a separate turn function, as convex.hull was."""
+    unique = sorted(set(points))
+    if len(unique) <= 2:
+        return unique
+
+    def turn(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    def half(sequence):
+        chain = []
+        for p in sequence:
+            while len(chain) >= 2 and turn(chain[-2], chain[-1], p) <= 0:
+                chain.pop()
+            chain.append(p)
+        return chain
+
+    lower, upper = half(unique), half(reversed(unique))
+    return lower[:-1] + upper[:-1]
+
+
+coordinate = st.floats(-10, 10, allow_nan=False).map(lambda v: round(v, 3))
+points = st.lists(st.tuples(coordinate, coordinate), min_size=0, max_size=12)
+
+
+@given(points, coordinate, coordinate, coordinate)
+def test_clip_is_the_plain_loop(pts, a, b, c):
+    polygon = convex.hull(pts)  # convex, and on a grid, so vertices fall on the line often
+    assert convex.clip(polygon, a, b, c) == reference_clip(polygon, a, b, c)
+
+
+@given(points)
+def test_hull_is_the_plain_monotone_chain(pts):
+    assert convex.hull(pts) == reference_hull(pts)
+
+
+def test_clip_fast_paths_by_hand():
+    square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+    kept = convex.clip(square, 1.0, 0.0, 1.0)  # x <= 1: all inside, the boundary included
+    assert kept == square and kept is not square
+    assert convex.clip(square, 1.0, 0.0, -1e-12) == []  # x <= -1e-12: all outside
+    assert convex.clip(square, 1.0, 0.0, 0.0) == [(0.0, 0.0), (0.0, 1.0)]  # the edge x = 0
