@@ -56,6 +56,11 @@ def clip(polygon: Polygon, a: float, b: float, c: float) -> Polygon:
 def clip_band(polygon: Polygon, axis: Sequence[float], lo: float, hi: float) -> Polygon:
     """The part of a convex polygon where ``lo <= axis · q <= hi`` (axis need not be unit)."""
     a, b = float(axis[0]), float(axis[1])
+    # The common case, a polygon inside the band, without the two clips' copies:
+    # clip's tests dq <= 0 are s - hi <= 0 and -a x - b y + lo <= 0, i.e. lo <= s <= hi.
+    values = [a * x + b * y for x, y in polygon]
+    if values and lo <= min(values) and max(values) <= hi:
+        return list(polygon)
     return clip(clip(polygon, a, b, hi), -a, -b, -lo)
 
 

@@ -66,3 +66,10 @@ def test_clip_fast_paths_by_hand():
     assert kept == square and kept is not square
     assert convex.clip(square, 1.0, 0.0, -1e-12) == []  # x <= -1e-12: all outside
     assert convex.clip(square, 1.0, 0.0, 0.0) == [(0.0, 0.0), (0.0, 1.0)]  # the edge x = 0
+
+
+@given(points, coordinate, coordinate, coordinate, coordinate)
+def test_clip_band_is_the_two_clips(pts, a, b, lo, hi):
+    polygon = convex.hull(pts)
+    expected = reference_clip(reference_clip(polygon, a, b, hi), -a, -b, -lo)
+    assert convex.clip_band(polygon, (a, b), lo, hi) == expected
