@@ -35,15 +35,11 @@ def clip(polygon: Polygon, a: float, b: float, c: float) -> Polygon:
     """The part of a convex polygon where ``a x + b y <= c`` (Sutherland–Hodgman, one edge)."""
     if not polygon:
         return []
-    values = [a * x + b * y - c for x, y in polygon]
-    if max(values) <= 0:  # wholly inside: the loop below would copy every vertex
-        return list(polygon)
-    if min(values) > 0:  # wholly outside
-        return []
     out: Polygon = []
     px, py = polygon[-1]
-    dp = values[-1]
-    for (qx, qy), dq in zip(polygon, values, strict=True):
+    dp = a * px + b * py - c
+    for qx, qy in polygon:
+        dq = a * qx + b * qy - c
         if (dp > 0 and dq < 0) or (dp < 0 and dq > 0):
             t = dp / (dp - dq)
             out.append((px + t * (qx - px), py + t * (qy - py)))
@@ -56,11 +52,6 @@ def clip(polygon: Polygon, a: float, b: float, c: float) -> Polygon:
 def clip_band(polygon: Polygon, axis: Sequence[float], lo: float, hi: float) -> Polygon:
     """The part of a convex polygon where ``lo <= axis · q <= hi`` (axis need not be unit)."""
     a, b = float(axis[0]), float(axis[1])
-    # The common case, a polygon inside the band, without the two clips' copies:
-    # clip's tests dq <= 0 are s - hi <= 0 and -a x - b y + lo <= 0, i.e. lo <= s <= hi.
-    values = [a * x + b * y for x, y in polygon]
-    if values and lo <= min(values) and max(values) <= hi:
-        return list(polygon)
     return clip(clip(polygon, a, b, hi), -a, -b, -lo)
 
 

@@ -1,4 +1,4 @@
-"""The sped-up kernels of fcgrasp.convex give bit for bit what the plain loops they replace gave."""
+"""fcgrasp.convex's kernels give bit for bit what the plain loops they stand for give."""
 
 from hypothesis import given
 from hypothesis import strategies as st
@@ -60,7 +60,7 @@ def test_hull_is_the_plain_monotone_chain(pts):
     assert convex.hull(pts) == reference_hull(pts)
 
 
-def test_clip_fast_paths_by_hand():
+def test_clip_wholly_inside_outside_and_on_the_line():
     square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
     kept = convex.clip(square, 1.0, 0.0, 1.0)  # x <= 1: all inside, the boundary included
     assert kept == square and kept is not square
