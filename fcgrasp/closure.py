@@ -94,10 +94,17 @@ def contact_frames(
     usable = np.linalg.norm(across, axis=2) > FRAME_TOLERANCE * size
     t1 = across[np.arange(k), np.argmax(usable, axis=1)]
     seeds = np.eye(3)[np.argmin(np.abs(normals), axis=1)]
-    t1 = np.where(usable.any(axis=1)[:, None], t1, np.cross(normals, seeds))
+    t1 = np.where(usable.any(axis=1)[:, None], t1, _cross(normals, seeds))
     t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-    t2 = np.cross(normals, t1)
+    t2 = _cross(normals, t1)
     return np.stack([t1, t2, normals], axis=2)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross products along the last axis: np.cross's arithmetic without its set-up cost."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def contact_wrenches(
@@ -122,8 +129,8 @@ def contact_wrenches(
         + mu * np.cos(angles)[None, :, None] * t1[:, None, :]
         + mu * np.sin(angles)[None, :, None] * t2[:, None, :]
     )
-    arms = np.broadcast_to((points - center_of_mass)[:, None, :], forces.shape)
-    torques = np.cross(arms, forces) / torque_scale
+    arms = (points - center_of_mass)[:, None, :]
+    torques = _cross(arms, forces) / torque_scale
     return np.concatenate([forces, torques], axis=2).reshape(-1, 6)
 
 
