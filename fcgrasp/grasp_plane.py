@@ -134,12 +134,12 @@ def _plane_frame(face_set: FaceSet, e_direction: np.ndarray, mu: float):
     if np.arcsin(np.abs(normals @ paper.normal).max()) < usable:
         return paper, ORTHOGONAL_TO_A3
     tip_normal = cross(normals[1] - normals[0], normals[2] - normals[0])
-    length = math.sqrt(tip_normal @ tip_normal)  # np.linalg.norm, without its overhead
+    length = math.sqrt(tip_normal.dot(tip_normal))  # np.linalg.norm's arithmetic
     if length < 1e-9:
         return paper, ORTHOGONAL_TO_A3
     tip_normal /= length
     y = n3 - (n3 @ tip_normal) * tip_normal
-    y /= math.sqrt(y @ y)
+    y /= math.sqrt(y.dot(y))
     x = cross(y, tip_normal)
     return PlaneFrame(x=x if x @ e_direction >= 0 else -x, y=y), PARALLEL_TO_TIP_PLANE
 
