@@ -155,17 +155,17 @@ def hull(points: Iterable[Point]) -> Polygon:
     def half(sequence):
         chain: Polygon = []
         for p in sequence:
-            while len(chain) >= 2 and _turn(chain[-2], chain[-1], p) <= 0:
+            px, py = p
+            while len(chain) >= 2:
+                (ox, oy), (ax, ay) = chain[-2], chain[-1]
+                if (ax - ox) * (py - oy) - (ay - oy) * (px - ox) > 0:  # _turn(o, a, p)
+                    break
                 chain.pop()
             chain.append(p)
         return chain
 
     lower, upper = half(unique), half(reversed(unique))
     return lower[:-1] + upper[:-1]
-
-
-def _turn(o: Point, a: Point, b: Point) -> float:
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
 def square(center: Sequence[float], radius: float) -> Polygon:

@@ -26,8 +26,12 @@ meshes of more than :data:`AUTO_PATCH_FACES` exact faces.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import trimesh
+
+if TYPE_CHECKING:
+    import trimesh
 
 DEFAULT_PATCH_ANGLE = np.radians(10.0)
 """δ (radians): the largest angle between a patch's triangle normals and its normal."""
