@@ -4,8 +4,8 @@ Each object is planned as ``fcgrasp plan OBJ.urdf --mu 0.5`` plans it (in proces
 one process a worker), and every grasp is checked again by the independent closure
 test on the true mesh: its contacts on the joined solid's surface with that
 surface's normals. Prints the outcome table (grasp, no grasp with reasons, refused
-with reasons, timeouts), CPU-time percentiles, and writes docs/dataset.md with
-``--write``.
+with reasons, timeouts), CPU-time percentiles, and with ``--write`` replaces its section of
+docs/dataset.md (the rest of that page is kept).
 
     python benchmarks/bench_dataset.py                     # all 1,000
     python benchmarks/bench_dataset.py --sample 100 --seed 1 --jobs 2
@@ -187,17 +187,29 @@ def main() -> None:
             for k, v in vars(args).items()
             if v is not None and k not in ("write",)
         )
-        DOCS.write_text(_document(table, command))
+        write_section(DOCS, _section(table, command))
 
 
-def _document(table: str, command: str) -> str:
+BEGIN = "<!-- bench_dataset.py: begin -->"
+END = "<!-- bench_dataset.py: end -->"
+
+
+def write_section(path: Path, section: str) -> None:
+    """Replace the text between BEGIN and END in `path`; the rest of the page stays."""
+    text = path.read_text()
+    head, _, rest = text.partition(BEGIN)
+    _, found, tail = rest.partition(END)
+    if not found:
+        raise SystemExit(f"{path} has no {BEGIN} ... {END} section to replace")
+    path.write_text(f"{head}{BEGIN}\n{section}\n{END}{tail}")
+
+
+def _section(table: str, command: str) -> str:
     return (
-        "# The random_urdfs dataset\n\n"
-        "pybullet_data's `random_urdfs` (1,000 objects of 1–53 touching convex pieces, "
-        "9–21 cm across, 0.1 kg) planned as `fcgrasp plan OBJ.urdf --mu 0.5` plans them. "
-        "Every grasp is also re-checked by the independent closure test with its contacts "
-        "on the joined solid's true surface and that surface's normals.\n\n"
-        f"Command: `{command}`\n\n{table}\n"
+        "Planned as `fcgrasp plan OBJ.urdf --mu 0.5` plans them. Every grasp is also "
+        "re-checked by the independent closure test with its contacts on the joined "
+        "solid's true surface and that surface's normals.\n\n"
+        f"Command: `{command}`\n\n{table}"
     )
 
 
