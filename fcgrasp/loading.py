@@ -129,10 +129,18 @@ def _load_urdf(path: Path, scale, angle_tolerance, patch_angle, patch_distance) 
     if urdf.center_of_mass is None:
         return polyhedron
     center = urdf.center_of_mass * real_number(scale, "scale")
-    if not polyhedron.mesh.contains([center])[0]:
+    where = f"{path}: the <inertial> origin {np.round(center, 6).tolist()} m"
+    if not polyhedron.hull_contains(center):
         raise MeshError(
-            f"{path}: the <inertial> origin {np.round(center, 6).tolist()} m lies outside the "
-            "mesh; the centre of mass must lie inside the object"
+            f"{where} lies outside the object's convex hull, where no mass distribution over "
+            "the solid can put its centre of mass; correct the URDF's <inertial> origin"
+        )
+    if not polyhedron.mesh.contains([center])[0]:
+        warnings.warn(
+            f"{where} lies outside the solid (inside its convex hull, as a concave "
+            "object's centre of mass may): planning with it, as the simulator does",
+            FcgraspWarning,
+            stacklevel=2,
         )
     return dataclasses.replace(polyhedron, center_of_mass=center)
 

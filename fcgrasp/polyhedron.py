@@ -155,6 +155,17 @@ class Polyhedron:
         """The convex hull of the vertices."""
         return self.mesh.convex_hull
 
+    def hull_contains(self, point: np.ndarray) -> bool:
+        """Whether ``point`` lies in the convex hull, within 1e-9 of the object's size.
+
+        The hull is where any mass distribution over the solid puts its centre of
+        mass: a C-shaped object's lies outside the material, never outside the hull.
+        """
+        hull = self.convex_hull
+        offsets = np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
+        size = float(np.linalg.norm(np.ptp(self.vertices, axis=0)))
+        return bool(np.all(hull.face_normals @ np.asarray(point, float) <= offsets + 1e-9 * size))
+
     @cached_property
     def hull_facets(self) -> tuple[np.ndarray, np.ndarray]:
         """The convex hull's triangles as (unit outward normals, areas), by Qhull."""

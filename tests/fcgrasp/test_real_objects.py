@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fcgrasp.closure import check_force_closure
-from fcgrasp.errors import MeshError
+from fcgrasp.errors import FcgraspWarning, MeshError
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.patches import DEFAULT_PATCH_ANGLE, reduced_mu, surface_contact
 from fcgrasp.pieces import JOIN_GAP
@@ -54,6 +54,32 @@ def test_a_urdf_gives_its_mesh_scaled_and_placed_and_its_inertial_origin(tmp_pat
     assert len(polyhedron.faces) == 6
 
 
+def test_a_centre_of_mass_outside_the_solid_but_inside_its_hull_is_kept_with_a_warning(tmp_path):
+    # An L of two 2 cm cubes and a third beside the first: the hull's corner (3, 3, 1) cm
+    # is not in the solid, yet a mass distribution over the L can have it as its centre.
+    corners = [(0.01, 0.01, 0.01), (0.03, 0.01, 0.01), (0.01, 0.03, 0.01)]
+    cubes = [trimesh.creation.box(extents=(0.02,) * 3).apply_translation(c) for c in corners]
+    ell = trimesh.boolean.union(cubes)
+    ell.export(tmp_path / "ell.obj")
+    inertial = '<inertial><origin xyz="0.028 0.028 0.01"/><mass value="0.1"/></inertial>'
+    body = _mesh_link(inertial=inertial).replace("box.obj", "ell.obj")
+    with pytest.warns(FcgraspWarning, match="lies outside the solid \\(inside its convex hull"):
+        polyhedron = load_polyhedron(_write_urdf(tmp_path, body))
+    np.testing.assert_allclose(polyhedron.center_of_mass, [0.028, 0.028, 0.01])
+
+
+@settings(max_examples=30, deadline=None)
+@given(weights=st.lists(st.floats(0.0, 1.0), min_size=8, max_size=8), push=st.floats(1e-4, 0.1))
+def test_hull_contains_the_mixtures_of_the_vertices_and_not_points_beyond_a_face(weights, push):
+    # Any mixture of the box's 8 corners is a possible centre of mass; a point pushed
+    # out past the +x face by `push` m is not.
+    polyhedron = polyhedron_from_arrays(*_arrays(BOX))
+    corners = np.asarray(BOX.vertices)
+    mixture = (np.array(weights) + 1e-9) @ corners / (sum(weights) + 8e-9)
+    assert polyhedron.hull_contains(mixture)
+    assert not polyhedron.hull_contains(mixture * [0, 1, 1] + [corners[:, 0].max() + push, 0, 0])
+
+
 @pytest.mark.parametrize(
     "body, message",
     [
@@ -63,7 +89,7 @@ def test_a_urdf_gives_its_mesh_scaled_and_placed_and_its_inertial_origin(tmp_pat
         ('<link name="a"/>', "the link has no collision or visual mesh"),
         (_mesh_link(scale="1 0 1"), "the collision mesh scale must be positive"),
         (_mesh_link(inertial='<inertial><origin xyz="1 0 0"/></inertial>'),
-         "the <inertial> origin [1.0, 0.0, 0.0] m lies outside the mesh"),
+         "the <inertial> origin [1.0, 0.0, 0.0] m lies outside the object's convex hull"),
     ],
 )  # fmt: skip
 def test_urdf_errors_say_what_is_wrong(tmp_path, body, message):
