@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from fcgrasp.convex_partition import convex_partition
 from fcgrasp.errors import InputError, MeshError
 
 if TYPE_CHECKING:  # trimesh and scipy are imported where used: planning needs neither
@@ -75,19 +76,14 @@ class Face:
         """The face as convex polygons in :attr:`frame` coordinates (counter-clockwise).
 
         A convex face without holes is one piece, its outline; any other face
-        is split into its triangles. The planner's region kernel
+        is its triangles merged into convex pieces (Hertel–Mehlhorn,
+        :mod:`fcgrasp.convex_partition`). The planner's region kernel
         (:mod:`fcgrasp.convex`) works piece by piece.
         """
         outline = list(map(tuple, self.to_2d(self.vertices).tolist()))
         if not self.holes and _is_convex(outline):
             return (outline,)
-        pieces = []
-        for triangle in self.to_2d(self.triangles.reshape(-1, 3)).reshape(-1, 3, 2):
-            (ax, ay), (bx, by), (cx, cy) = triangle
-            turn = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-            corners = triangle if turn >= 0 else triangle[::-1]
-            pieces.append([(float(x), float(y)) for x, y in corners])
-        return tuple(pieces)
+        return convex_partition(self.to_2d(self.triangles.reshape(-1, 3)).reshape(-1, 3, 2))
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
