@@ -17,6 +17,7 @@ from executor.plans.document import check_unit_normal
 from executor.plans.json_fields import JsonFields, read_json
 from executor.plans.reader import Plan, parse_plan
 from fcgrasp.errors import InputError
+from fcgrasp.limits import check_mu
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,10 @@ def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
         return _from_plan(parse_plan(document, base=Path(path).parent, fields=fields), index)
     fields.schema(document, required=False)
     mu = fields.number(fields.field(document, "mu"), "'mu'")
+    try:  # positive, as in a plan: with no friction three contacts never close
+        check_mu(mu)
+    except InputError as error:
+        raise InputError(f"{path}: {error}") from None
     com = np.array(fields.vector(fields.field(document, "center_of_mass"), 3, "'center_of_mass'"))
     contacts = fields.objects(fields.field(document, "contacts"), "'contacts'")
     points = _rows(fields, contacts, "point")

@@ -17,7 +17,11 @@ def read_json(path: Path) -> dict:
         raise InputError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(f"{path}: cannot read ({error})") from None
-    except json.JSONDecodeError as error:
+    except RecursionError:
+        raise InputError(f"{path}: not valid JSON (arrays or objects nested too deeply)") from None
+    except ValueError as error:  # a number of over 4,300 digits (int's own limit)
+        if not isinstance(error, json.JSONDecodeError):
+            raise InputError(f"{path}: not valid JSON (a number of over 4,300 digits)") from None
         # Python's msg reads on into ": line L column C" ("Unterminated string starting at")
         where = f"line {error.lineno} column {error.colno}"
         raise InputError(f"{path}: not valid JSON ({error.msg}: {where})") from None

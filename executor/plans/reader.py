@@ -241,8 +241,21 @@ def on_mesh(plan: Plan, polyhedron: Polyhedron | None = None) -> Plan:
         polyhedron = polyhedron.with_support_faces(plan.support_faces)
     except InputError as error:  # a support face id the mesh does not have
         raise InputError(f"plan ({plan.source}): {error}") from None
+    _check_center_of_mass(plan, polyhedron)
     check_contacts(polyhedron, plan.grasps, plan.name, plan.scale)
     return replace(plan, polyhedron=polyhedron)
+
+
+def _check_center_of_mass(plan: Plan, polyhedron: Polyhedron) -> None:
+    """A centre of mass outside the object's convex hull is bad input: no mass distribution
+    over the solid puts it there (a concave object's may lie outside the solid itself)."""
+    com = plan.center_of_mass
+    if com is not None and not polyhedron.hull_contains(com):
+        where = ", ".join(f"{x:.6g}" for x in com)
+        raise InputError(
+            f"{plan.name}: object.center_of_mass [{where}] m lies outside "
+            f"the convex hull of its mesh ({plan.source}), where no object's centre of mass can be"
+        )
 
 
 def _physics(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -272,9 +273,25 @@ def _validate(document: dict) -> None:
             _check_type(f"{section}.{key}", item, _SCHEMA[section][key])
 
 
+@contextmanager
+def naming_file(path: Path):
+    """Begin the one-line message of every InputError inside with the scenario file's name."""
+    try:
+        yield
+    except InputError as error:
+        if str(error).startswith(f"{path}:"):
+            raise
+        raise InputError(f"{path}: {error}") from None
+
+
 def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file."""
+    """Read and validate a scenario file; every error names the file and the key."""
     path = Path(path)
+    with naming_file(path):
+        return _scenario(path)
+
+
+def _scenario(path: Path) -> Scenario:
     try:
         document = tomllib.loads(path.read_text())
     except FileNotFoundError:
@@ -283,6 +300,8 @@ def load_scenario(path: str | Path) -> Scenario:
         raise InputError(f"{path}: cannot read ({error})") from None
     except tomllib.TOMLDecodeError as error:
         raise InputError(f"{path}: not valid TOML ({error})") from None
+    except RecursionError:
+        raise InputError(f"{path}: not valid TOML (arrays or tables nested too deeply)") from None
     _validate(document)
     obj = document.get("object", {})
     mesh_key, mesh = _object_file(path, obj)

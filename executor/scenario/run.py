@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from executor.json_output import SCHEMA, to_jsonable
 from executor.plans.object_pose import TABLE_TOLERANCE
-from executor.scenario.file import Scenario
+from executor.scenario.file import Scenario, naming_file
 from fcgrasp.errors import FcgraspError, InputError
 from fcgrasp.output_dir import make_output_dir
 
@@ -203,7 +203,13 @@ def support_note(scenario: Scenario, run: tuple[int, ...], standing: tuple[int, 
 
 
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
-    """Run a scenario and write every file into ``out`` (created if needed)."""
+    """Run a scenario and write every file into ``out`` (created if needed); an InputError
+    names the scenario file."""
+    with naming_file(scenario.path):
+        return _run(scenario, out, cache_dir)
+
+
+def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutcome:
     from executor.forces.disturbance_margin import disturbance_loads, warn_unresisted
     from executor.forces.problem import ForceProblem
     from executor.hand.model import default_hand, load_hand

@@ -175,8 +175,12 @@ def test_check_json(tmp_path, capsys):
 
 
 def test_check_not_force_closure_exits_1(tmp_path, capsys):
-    # mu = 0: three frictionless contacts never close.
-    path = grasp_file(tmp_path, {**CLOSING, "mu": 0})
+    # Three contacts on the face x = -0.025: their forces all push +x, none can pull back.
+    same_face = [
+        {"point": [-0.025, y, z], "normal": [1, 0, 0]}
+        for y, z in ((0.0, 0.01), (0.01, -0.01), (-0.01, -0.01))
+    ]
+    path = grasp_file(tmp_path, {**CLOSING, "contacts": same_face})
     code, out, err = run(["check", path], capsys)
     assert code == 1 and err == ""
     assert out.startswith("not force-closure: epsilon = 0 ")
@@ -205,7 +209,8 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
             ["missing key 'normal'"],
         ),
         ({**CLOSING, "mu": "lots"}, ["malformed value"]),
-        ({**CLOSING, "mu": -0.5}, ["mu must be a non-negative number"]),
+        ({**CLOSING, "mu": -0.5}, ["grasp.json: mu must be a positive number"]),
+        ({**CLOSING, "mu": 0}, ["grasp.json: mu must be a positive number up to 1000, got 0"]),
         ({**CLOSING, "contacts": []}, ["contact points must be a non-empty list"]),
         ({**CLOSING, "contacts": [1, 2]}, ["malformed value"]),
         ({**CLOSING, "center_of_mass": [0, 0]}, ["'center_of_mass' must be a list of 3 numbers"]),
@@ -234,7 +239,7 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
         ({**CLOSING, "contacts": {"point": [0, 0, 0]}}, ["'contacts' must be a list of objects"]),
         ({**CLOSING, "schema": 2}, ["grasp.json: unsupported schema 2, expected 1"]),
         # Beyond 1000 the cones are half-spaces; at 1e100 Qhull answered "not force-closure".
-        ({**CLOSING, "mu": 1e100}, ["mu must be a non-negative number up to 1000, got 1e+100"]),
+        ({**CLOSING, "mu": 1e100}, ["grasp.json: mu must be a positive number up to 1000, got 1e+100"]),
         # The normal's length overflows: it normalised to NaN.
         (
             {
