@@ -1,7 +1,7 @@
 """The grasp that ``fcgrasp check`` tests: from a grasp file, or a plan's grasp ``--grasp K``.
 
 A grasp file is ``{"mu", "center_of_mass", "contacts": [{"point", "normal"}],
-"torque_scale"?}`` (inward unit normals, metres; any number of contacts); a plan is
+"torque_scale"?}`` (inward unit normals, metres; 1 to :data:`MAX_CONTACTS` contacts); a plan is
 read by :func:`executor.plans.reader.parse_plan`, its contacts checked on its mesh,
 and gives its grasp with the plan's μ, centre of mass and recorded ρ and ε.
 """
@@ -18,6 +18,10 @@ from executor.plans.json_fields import JsonFields, read_json
 from executor.plans.reader import Plan, parse_plan
 from fcgrasp.errors import InputError
 from fcgrasp.limits import check_mu
+
+MAX_CONTACTS = 64
+"""The most contacts a grasp file may hold: Qhull's 6-D hull of their wrenches takes 3 s
+at 64 contacts and 22 s at 128, and 20,000 contacts ran out of memory (a hand has few)."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +58,11 @@ def read_grasp(path: Path, index: int = 0) -> GraspToCheck | NoGrasp:
         raise InputError(f"{path}: {error}") from None
     com = np.array(fields.vector(fields.field(document, "center_of_mass"), 3, "'center_of_mass'"))
     contacts = fields.objects(fields.field(document, "contacts"), "'contacts'")
+    if len(contacts) > MAX_CONTACTS:
+        raise InputError(
+            f"{path}: 'contacts' has {len(contacts)} contacts; at most {MAX_CONTACTS} "
+            "(the closure test's 6-D hull grows too fast beyond)"
+        )
     points = _rows(fields, contacts, "point")
     normals = _rows(fields, contacts, "normal")
     for k, normal in enumerate(normals.tolist()):  # as reach and forces read a plan's
