@@ -19,9 +19,11 @@ shown to be, not guessed:
 
 ``numpy call`` is the CPU time of one small NumPy ufunc call (``np.add`` of two
 arrays of B floats): a set's whole 30 µs budget is that many calls divided
-into B sets. The paper-example rows give §3.1 and the closure test alone
-against the 3 ms plan target. CPU time (``time.process_time``), best of
-``--repeats``.
+into B sets. The last lines give the paper example's stages that come
+before or after every set, against the 3 ms plan target: the contactable
+faces (:func:`fcgrasp.contactable.contactable_polyhedron` on a freshly loaded
+polyhedron, less the load), §3.1, and the closure test of its grasp. CPU
+time (``time.process_time``), best of ``--repeats``.
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from bench_orientation import sphere_polyhedron
 
 from fcgrasp import convex, orientation
 from fcgrasp.closure import check_force_closure
+from fcgrasp.contactable import contactable_polyhedron
 from fcgrasp.loading import load_polyhedron
 from fcgrasp.planner import DEFAULT_SECURITY_DISTANCE, plan, rank
 from fcgrasp.selection import HALF_SPACE_TOLERANCE, object_size, select_face_sets
@@ -161,13 +164,21 @@ def main() -> None:
         front = orientation.in_front_matrix(faces, HALF_SPACE_TOLERANCE * size)
         orientation.select_by_orientation(faces, 0.36, front)
 
+    def contactable_stage():
+        contactable_polyhedron(load_polyhedron(OBJECTS / "paper_example.obj"), 0.005, 0.0)
+
+    def load_only():
+        load_polyhedron(OBJECTS / "paper_example.obj")
+
     grasp = plan(paper, 0.36).grasps[0]
     closure_args = (grasp.points, grasp.normals, 0.36, paper.center_of_mass, paper.torque_scale)
     t_orientation = best(orientation_stage, args.repeats)
     t_closure = best(lambda: check_force_closure(*closure_args), args.repeats)
-    print(f"paper example: §3.1 {1e3 * t_orientation:.2f} ms, ", end="")
-    print(f"closure test {1e3 * t_closure:.2f} ms,")
-    print(f"  together {1e3 * (t_orientation + t_closure):.2f} ms of the 3 ms plan target")
+    t_contactable = best(contactable_stage, args.repeats) - best(load_only, args.repeats)
+    total = t_contactable + t_orientation + t_closure
+    print(f"paper example: contactable faces {1e3 * t_contactable:.2f} ms, ", end="")
+    print(f"§3.1 {1e3 * t_orientation:.2f} ms, closure test {1e3 * t_closure:.2f} ms:")
+    print(f"  together {1e3 * total:.2f} ms of the 3 ms plan target, before any set's §3.2")
 
 
 if __name__ == "__main__":
