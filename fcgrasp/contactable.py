@@ -15,6 +15,7 @@ import dataclasses
 
 import numpy as np
 
+from fcgrasp import convex
 from fcgrasp.polyhedron import Face, Polyhedron
 
 
@@ -31,27 +32,65 @@ def contactable_polyhedron(
     for face in polyhedron.faces:
         if face.id in support:
             continue
-        region = _region(face)
-        if region.is_empty:
+        one_convex = not face.holes and len(face.convex_pieces) == 1 and len(face.vertices) >= 3
+        check = _convex_face if one_convex else _any_face
+        reason, clipped = check(face, table + tip_radius if tip_radius > 0 else None,
+                                security_distance, size)  # fmt: skip
+        if reason == "degenerate":
             reasons[face.id] = "has no area (its outline is degenerate)"
-            continue
-        if tip_radius > 0:
-            region = region.intersection(_above(face, table + tip_radius, size))
-            if region.is_empty or region.area <= 1e-12 * size * size:
-                reasons[face.id] = (
-                    f"lies lower than the fingertip radius ({tip_radius * 1e3:.3g} mm) "
-                    "above the table"
-                )
-                continue
-        if region.buffer(-security_distance).is_empty:
+        elif reason == "low":
+            reasons[face.id] = (
+                f"lies lower than the fingertip radius ({tip_radius * 1e3:.3g} mm) above the table"
+            )
+        elif reason == "narrow":
             reasons[face.id] = (
                 f"has no point {security_distance * 1e3:.3g} mm (the security distance) "
                 "inside its border" + (" above the fingertip radius" if tip_radius > 0 else "")
             )
-            continue
-        if tip_radius > 0 and region.area < face.area * (1 - 1e-9):
-            faces[face.id] = _clipped(face, region)
+        elif clipped is not None:
+            faces[face.id] = clipped
     return dataclasses.replace(polyhedron, faces=tuple(faces), uncontactable=reasons)
+
+
+Check = tuple[str | None, Face | None]
+"""Why a face cannot take a contact ("degenerate", "low", "narrow"; None: it can) and the
+face cut to its part above the fingertip radius when that is less than all of it."""
+
+
+def _convex_face(face: Face, lowest: float | None, security_distance: float, size: float) -> Check:
+    """:data:`Check` of a convex face without holes, by the planner's convex kernel: the
+    points of a convex polygon at least d inside its border are its edges moved in by d."""
+    piece = face.convex_pieces[0]
+    if lowest is not None:
+        gradient = face.frame[:2, 2]  # z(a, b) = centroid_z + (a, b) . gradient
+        level = lowest - face.centroid[2]
+        if float(np.hypot(*gradient)) < 1e-12:  # a horizontal face: all of it or none
+            piece = piece if level <= 0 else []
+        else:
+            piece = convex.clip(piece, -gradient[0], -gradient[1], -level)
+        if not piece or convex.area(piece) <= 1e-12 * size * size:
+            return "low", None
+    if not convex.inset(piece, security_distance):
+        return "narrow", None
+    if convex.area(piece) < face.area * (1 - 1e-9):
+        return None, dataclasses.replace(face, vertices=face.to_3d(piece), area=convex.area(piece))
+    return None, None
+
+
+def _any_face(face: Face, lowest: float | None, security_distance: float, size: float) -> Check:
+    """:data:`Check` of any face, by shapely (holes, non-convex outlines, degenerate rings)."""
+    region = _region(face)
+    if region.is_empty:
+        return "degenerate", None
+    if lowest is not None:
+        region = region.intersection(_above(face, lowest, size))
+        if region.is_empty or region.area <= 1e-12 * size * size:
+            return "low", None
+    if region.buffer(-security_distance).is_empty:
+        return "narrow", None
+    if lowest is not None and region.area < face.area * (1 - 1e-9):
+        return None, _clipped(face, region)
+    return None, None
 
 
 def _region(face: Face):
