@@ -6,10 +6,6 @@ import json
 import sys
 from collections.abc import Sequence
 
-import numpy as np
-
-from executor.json_output import SCHEMA, to_jsonable
-
 
 def print_json(document: dict) -> None:
     """Print a JSON document with the schema version first.
@@ -17,6 +13,8 @@ def print_json(document: dict) -> None:
     NaN and infinities are not JSON: a document holding one is a bug of its
     writer (give null for "none" or "no limit") and raises ValueError here.
     """
+    from executor.json_output import SCHEMA, to_jsonable  # NumPy: not for building the parser
+
     document = {"schema": SCHEMA, **to_jsonable(document)}
     write_stdout(json.dumps(document, indent=2, allow_nan=False) + "\n")
 
@@ -55,8 +53,10 @@ def format_table(headers: Sequence[str], rows: Sequence[Sequence]) -> str:
 
 
 def _cell(value) -> str:
-    if isinstance(value, float | np.floating):
+    # A NumPy value exists only once NumPy is loaded; importing it here would slow every command.
+    np = sys.modules.get("numpy")
+    if isinstance(value, float) or (np is not None and isinstance(value, np.floating)):
         return f"{value + 0.0:.4g}"
-    if isinstance(value, np.ndarray | list | tuple):
+    if isinstance(value, list | tuple) or (np is not None and isinstance(value, np.ndarray)):
         return "[" + ", ".join(_cell(v) for v in value) + "]"
     return str(value)

@@ -14,13 +14,14 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 from shapely.geometry import Point, Polygon
 
 from executor.plans.object_pose import object_pose
 from fcgrasp.errors import InputError
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # the pose type only: checking contacts (fcgrasp check) loads no Pinocchio
+    import pinocchio as pin
+
     from fcgrasp.polyhedron import Polyhedron
 
 ON_FACE = 1e-4
@@ -122,6 +123,8 @@ def resting_on_support(
     to a turn about z and a shift along the table, which leave reachability
     unchanged (the wrist is free).
     """
+    import pinocchio as pin
+
     from fcgrasp.support import pose_on_face, table_support_faces
 
     if support_faces is None:

@@ -17,7 +17,7 @@ implicit cylinder keep their margin inside their dimensions).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -40,16 +40,26 @@ class HandBody:
     tip_links: list[int]
     palm_from_base: np.ndarray
     constraint: int
+    _palm_from_base: pin.SE3 = field(init=False, repr=False)
+    _base_from_palm: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        # Both read at every simulation step: converted and inverted once.
+        self._palm_from_base = pin.SE3(self.palm_from_base[:3, :3], self.palm_from_base[:3, 3])
+        self._base_from_palm = np.linalg.inv(self.palm_from_base)
 
     def base_pose_of(self, wrist: np.ndarray) -> np.ndarray:
         """World pose of the PyBullet base for a palm-frame (wrist) pose."""
-        return wrist @ np.linalg.inv(self.palm_from_base)
+        return wrist @ self._base_from_palm
 
     def move_to(self, wrist: np.ndarray) -> None:
         """Move the holding constraint so that the palm frame goes to ``wrist``."""
+        self.move_base(*pose_to_pybullet(self.base_pose_of(wrist)))
+
+    def move_base(self, position: list[float], orientation: list[float]) -> None:
+        """Move the holding constraint so that the base goes to PyBullet's (position, xyzw)."""
         import pybullet as p
 
-        position, orientation = pose_to_pybullet(self.base_pose_of(wrist))
         p.changeConstraint(
             self.constraint,
             jointChildPivot=position,
@@ -72,17 +82,23 @@ class HandBody:
         import pybullet as p
 
         states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
-        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+        positions, velocities = np.array([s[:2] for s in states]).T
+        return positions, velocities
 
     def pinocchio_q(self, positions: np.ndarray | None = None) -> np.ndarray:
         """The Pinocchio configuration (free flyer at the palm frame + finger joints).
 
         ``positions``: the finger joints when the caller has just read them.
         """
-        wrist = self.wrist()
+        import pybullet as p
+
+        position, orientation = p.getBasePositionAndOrientation(
+            self.body, physicsClientId=self.client
+        )
+        base = pin.XYZQUATToSE3(np.array(position + orientation))  # PyBullet's xyzw, as Pinocchio's
         if positions is None:
             positions, _ = self.state()
-        return np.concatenate([pin.SE3ToXYZQUAT(pin.SE3(wrist[:3, :3], wrist[:3, 3])), positions])
+        return np.concatenate([pin.SE3ToXYZQUAT(base * self._palm_from_base), positions])
 
 
 def load_hand_body(client: int, hand: Hand, wrist: np.ndarray, joints: np.ndarray) -> HandBody:

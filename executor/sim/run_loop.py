@@ -37,7 +37,12 @@ from executor.native_output import redirected_output
 from executor.reaching.approach import Approach, retract
 from executor.sim.hand_body import HandBody, load_hand_body
 from executor.sim.log import StepLog, render_picture, start_state_logs, stop_state_logs
-from executor.sim.object_body import create_object_body, pose_from_pybullet, push
+from executor.sim.object_body import (
+    create_object_body,
+    pose_from_pybullet,
+    pose_to_pybullet,
+    push,
+)
 from executor.sim.types import (
     GraspToExecute,
     RunRecord,
@@ -105,6 +110,7 @@ class _Run:
         inertia = np.diag(pin.crba(hand.model, self.data, grasp.q))[6:]
         self.kp = inertia * settings.bandwidth**2
         self.kd = inertia * 2.0 * settings.damping_ratio * settings.bandwidth
+        self.q_fingers = grasp.q[7:].copy()
         self.step_count, self.time = 0, 0.0
         self.log = StepLog(None if out_dir is None else Path(out_dir) / "log.jsonl",
                            settings.log_every)  # fmt: skip
@@ -161,13 +167,8 @@ class _Run:
     def torque_control(self, scale: float) -> None:
         positions, velocities = self.hand_body.state()
         q_pin = self.hand_body.pinocchio_q(positions)
-        gravity = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
-        tau = (
-            scale * self.tau_ff
-            + gravity
-            + self.kp * (self.grasp.q[7:] - positions)
-            - self.kd * velocities
-        )
+        tau = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
+        tau += scale * self.tau_ff + self.kp * (self.q_fingers - positions) - self.kd * velocities
         tau = np.clip(tau, -self.limits, self.limits)
         self.last_torques = tau
         self.p.setJointMotorControlArray(
@@ -239,6 +240,8 @@ def simulate(
             world0, wrist0 = run.object_pose(), run.hand_body.wrist()
             if phase == "squeeze":
                 run.release_motors()
+            # The lift moves the palm straight up: its base pose at the start, converted once.
+            base, orientation = pose_to_pybullet(run.hand_body.base_pose_of(run.wrist0))
             forces_sum, force_samples = np.zeros((3, 3)), 0
             for k in range(n[phase]):
                 s = (k + 1) / n[phase]
@@ -249,9 +252,8 @@ def simulate(
                 elif phase in ("lift", "hold"):
                     run.torque_control(1.0)
                 if phase == "lift":
-                    wrist = run.wrist0.copy()
-                    wrist[2, 3] += settings.lift_height * 0.5 * (1.0 - math.cos(math.pi * s))
-                    run.hand_body.move_to(wrist)
+                    rise = settings.lift_height * 0.5 * (1.0 - math.cos(math.pi * s))
+                    run.hand_body.move_base([base[0], base[1], base[2] + rise], orientation)
                 if phase == "hold":
                     run.apply_disturbances(k)
                 forces = run.step(phase)
