@@ -6,27 +6,126 @@ simulate), the simulated phases' wall times, steps, and the simulated/wall
 ratio of the simulation; then per scenario the median total against the
 target (a whole run under 5 s), and the machine's load average (other work on
 the machine inflates every number).
+
+``--process`` measures whole ``fcgrasp run`` processes instead (CPU time, imports
+and exit included: issue 17's target, 2 s for the paper example), and with
+``--baseline DIR`` the same runs of another checkout, alternating with this one's;
+then it compares each scenario's result.json between the two trees (timing keys
+dropped): held, reason, and the largest difference of any number in it.
+
+    python benchmarks/bench_run.py --process --baseline /tmp/base-exec scenarios/*.toml
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
 import tempfile
 import time
 from pathlib import Path
 
+from bench_startup import process_cpu, trees_of
+
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = 5.0
 """s, the issue's target for a whole run."""
+PROCESS_TARGET = 2.0
+"""CPU s, issue 17's target for a whole ``fcgrasp run`` process of the paper example."""
+TIMING_KEYS = {"timing", "wall_time", "phase_wall_times"}
+
+
+def numbers(document, path: str = ""):
+    """(path, value) of every leaf of a JSON document but its timing keys."""
+    if isinstance(document, dict):
+        for key, value in document.items():
+            if key not in TIMING_KEYS:
+                yield from numbers(value, f"{path}.{key}")
+    elif isinstance(document, list):
+        for index, value in enumerate(document):
+            yield from numbers(value, f"{path}[{index}]")
+    else:
+        yield path, document
+
+
+def compare(a: dict, b: dict) -> tuple[float, str, list[str]]:
+    """Largest difference of a number in two result.json documents, where, and the paths
+    whose values differ otherwise (strings, booleans, missing)."""
+    left, right = dict(numbers(a)), dict(numbers(b))
+    largest, where, other = 0.0, "-", []
+    for path in sorted(left.keys() | right.keys()):
+        x, y = left.get(path), right.get(path)
+        numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v in (x, y))
+        if numeric and abs(x - y) > largest:
+            largest, where = abs(x - y), path
+        elif not numeric and x != y:
+            other.append(path)
+    return largest, where, other
+
+
+def process_table(scenarios: list[Path], baseline: Path | None, repeat: int) -> None:
+    """Whole ``fcgrasp run`` processes: median CPU per tree, and the results compared."""
+    from executor.cli.output import format_table
+
+    trees = trees_of(baseline)
+    rows, checks = [], []
+    with tempfile.TemporaryDirectory() as scratch:
+        for scenario in scenarios:
+            samples = {name: [] for name in trees}
+            results = {}
+            for _ in range(repeat):
+                for name, tree in trees.items():
+                    out = Path(scratch) / name / scenario.stem
+                    seconds, code = process_cpu(tree, ["run", str(scenario), "--out", str(out)],
+                                                ROOT)  # fmt: skip
+                    samples[name].append(seconds)
+                    result = json.loads((out / "result.json").read_text())
+                    results[name] = (code, result)
+            cpu = {name: statistics.median(samples[name]) for name in trees}
+            mine = results["this tree"]
+            row = [scenario.stem, mine[0], mine[1]["held"], *(f"{cpu[n]:.2f}" for n in trees)]
+            if baseline is not None:
+                row.append(f"{cpu['baseline'] / cpu['this tree']:.2f}x")
+                base = results["baseline"]
+                largest, where, other = compare(base[1], mine[1])
+                same = base[0] == mine[0] and base[1]["held"] == mine[1]["held"]
+                same = same and base[1].get("reason") == mine[1].get("reason")
+                checks.append([scenario.stem, "same" if same else "DIFFERENT",
+                               f"{largest:.3g}", where, ", ".join(other) or "-"])  # fmt: skip
+            rows.append(row)
+    headers = ["scenario", "exit", "held", *(f"{name} CPU s" for name in trees)]
+    print(format_table(headers + (["speed-up"] if baseline is not None else []), rows))
+    if checks:
+        print("\nresult.json, baseline against this tree (timing keys dropped):")
+        print(format_table(["scenario", "exit/held/reason", "largest |difference|", "at",
+                            "other differences"], checks))  # fmt: skip
+    print(f"\nmedians of {repeat} processes each; target for paper_example: "
+          f"{PROCESS_TARGET:g} s of CPU")  # fmt: skip
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenarios", nargs="*", type=Path, default=[ROOT / "scenarios/box.toml"])
     parser.add_argument("--repeat", type=int, default=1, help="runs per scenario (default 1)")
+    parser.add_argument(
+        "--process",
+        action="store_true",
+        help="whole fcgrasp run processes (CPU time), not stages in process",
+    )
+    parser.add_argument(
+        "--baseline",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="with --process: another checkout, measured in the same run",
+    )
     args = parser.parse_args()
+    if args.process:
+        load = os.getloadavg()[0]
+        process_table([p.resolve() for p in args.scenarios], args.baseline, args.repeat)
+        print(f"load average (1 min): {load:.2f} before, {os.getloadavg()[0]:.2f} after")
+        return
 
     from executor.cli.output import format_table
     from executor.scenario.file import load_scenario

@@ -16,6 +16,7 @@ status of a Unix tool that SIGPIPE ends.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import os
 import re
@@ -104,5 +105,20 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
+def console() -> None:
+    """The ``fcgrasp`` console script: :func:`main`, then exit with its code.
+
+    The process ends next, and at exit Python's last cycle collections walk every object
+    the imports made (NumPy, SciPy, trimesh, Pinocchio: 0.2 s of CPU after a plan,
+    measured in benchmarks/bench_startup.py). Frozen (``gc.freeze``) those objects are
+    skipped; the exit handlers, the flushing of the streams and the modules' teardown
+    still run as usual. Not in :func:`main`, which tests and scripts call many times in
+    one process.
+    """
+    code = main()
+    gc.freeze()
+    raise SystemExit(code)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    console()

@@ -1,5 +1,5 @@
 """``python -m executor.cli``: the ``fcgrasp`` command without the console script."""
 
-from executor.cli import main
+from executor.cli import console
 
-raise SystemExit(main())
+console()
