@@ -11,9 +11,9 @@ import pytest
 import trimesh
 
 from executor.cli import main
-from executor.cli.output import to_jsonable
 from executor.forces.from_plan import force_problem
 from executor.forces.solve import solve_forces
+from executor.json_output import to_jsonable
 from executor.plans.reader import Plan, read_plan
 from fcgrasp.errors import InputError
 

@@ -136,7 +136,7 @@ def test_a_cube_too_small_for_the_fingertips_is_unreachable_before_any_ik(tmp_pa
     """The shipped cube at a third of its size (15 mm): a side contact is 7.5 mm above the
     table, so a 10 mm fingertip on it is below the table whatever the IK does. Every
     candidate is rejected before the IK; the IK spent 321 iterations (3 s) on them."""
-    from executor.cli.output import to_jsonable
+    from executor.json_output import to_jsonable
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
     from fcgrasp.report import plan_document as planner_document
@@ -250,7 +250,7 @@ def test_a_plan_made_on_a_side_face_is_reached_with_the_object_on_that_face(tmp_
     # A run rests the prism on its side face 2 and plans with it as the support face.
     # Reach placed the mesh as given (on its end, face 3): the palm went under the table
     # for every grasp (exit 1). It now rests the object on the plan's support face.
-    from executor.cli.output import to_jsonable
+    from executor.json_output import to_jsonable
     from fcgrasp.loading import load_polyhedron
     from fcgrasp.planner import plan
     from fcgrasp.report import plan_document as planner_document
