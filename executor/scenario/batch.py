@@ -1,26 +1,33 @@
-"""Many scenarios in parallel processes; one row per scenario, one failure stops nothing.
+"""A batch: many scenarios or objects, on local worker processes or Ray; resumable.
 
-A row's ``exit`` is what ``fcgrasp run`` exits with for that scenario (0 held, 1
-a negative answer, 2 bad input, 3 the force solvers failed, stage "forces"), or
-:data:`EXIT_CRASHED` (3) when the run raised anything else: a bug, not an answer
-about the grasp, which ``fcgrasp run`` would end with a traceback; its stage is
-"error" and its reason the exception's type and message.
+:func:`run_batch` makes the jobs (:mod:`executor.scenario.batch_jobs`), refuses a batch
+none of whose inputs loads before anything is written, skips the jobs that the output
+folder already has a row for (unless ``force``), runs the others on a backend
+(:mod:`executor.scenario.batch_local`, :mod:`executor.scenario.batch_ray`), prints a
+progress bar with the outcome counts and one line per finished job (each worker's
+warnings with the job's name), and writes the summaries
+(:mod:`executor.scenario.batch_summary`), after an interrupt too. One failure stops
+nothing: every job ends in a row with an outcome word (:mod:`executor.scenario.batch_rows`).
 """
 
 from __future__ import annotations
 
-import csv
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 from pathlib import Path
 
-from fcgrasp.errors import InputError
+from executor.scenario.batch_jobs import Job, check_some_job_loads, make_jobs
+from executor.scenario.batch_rows import COLUMNS, OUTCOMES
 from fcgrasp.output_dir import make_output_dir
 
-COLUMNS = ("scenario", "exit", "held", "stage", "grasp", "seconds", "reason")
+__all__ = ["COLUMNS", "OUTCOMES", "BatchResult", "run_batch", "short_reason"]
+
+BACKENDS = ("local", "ray")
 REASON_WIDTH = 200
 """Characters of a reason in the printed summary table; summary.csv keeps it whole."""
+LINE_REASON = 120
+"""Characters of a reason in a progress line (refused, crashed, timeout)."""
 
 
 def short_reason(reason: str, width: int = REASON_WIDTH) -> str:
@@ -31,87 +38,125 @@ def short_reason(reason: str, width: int = REASON_WIDTH) -> str:
     return reason[: width - 1].rstrip() + "… (whole reason in summary.csv)"
 
 
-EXIT_CRASHED = 3
-"""A row's exit when its run crashed (neither an answer, 1, nor bad input, 2)."""
+@dataclass
+class BatchResult:
+    """The rows of the jobs that have one, in input order (``skipped`` of them from an
+    earlier batch into the same folder); ``interrupted`` when Ctrl-C stopped the batch."""
+
+    rows: list[dict]
+    total: int
+    skipped: int
+    interrupted: bool
+    out: Path
 
 
-def run_one(path: str, out: str) -> dict:
-    """Run one scenario in this process; the summary row (errors become rows too)."""
-    from executor.scenario.file import load_scenario
-    from executor.scenario.run import run_scenario
-    from fcgrasp.errors import FcgraspError
-
-    started = time.perf_counter()
-    row = {"scenario": Path(path).stem, "grasp": "", "stage": "", "held": False}
-    try:
-        scenario = load_scenario(path)
-        outcome = run_scenario(scenario, Path(out) / Path(path).stem)
-        grasp = outcome.result.get("grasp") or {}
-        row.update(exit=outcome.code, held=outcome.held, stage=outcome.result.get("stage", ""),
-                   grasp=grasp.get("index", ""), reason=outcome.reason or "")  # fmt: skip
-    except FcgraspError as error:
-        row.update(exit=2, stage="input", reason=str(error))
-    except Exception as error:  # a crash of one run is reported, the batch goes on
-        row.update(exit=EXIT_CRASHED, stage="error", reason=f"{type(error).__name__}: {error}")
-    row["seconds"] = round(time.perf_counter() - started, 2)
-    return row
+def bar_counts(rows) -> str:
+    """The progress bar's counts: held / not held / no grasp / refused / crashed / timeout."""
+    tally = {word: 0 for word in OUTCOMES}
+    for row in rows:
+        tally[row["outcome"]] += 1
+    not_held = tally["dropped"] + tally["unreachable"] + tally["infeasible"]
+    return (
+        f"held {tally['held']}, not held {not_held}, no grasp {tally['no grasp']}, "
+        f"refused {tally['refused']}, crashed {tally['crashed']}, timeout {tally['timeout']}"
+    )
 
 
-def _check_distinct_names(paths: list[str]) -> None:
-    """Each scenario writes into out/<file stem>: two with one stem would overwrite each other."""
-    seen: dict[str, str] = {}
-    for path in map(str, paths):
-        stem = Path(path).stem
-        if stem in seen:
-            raise InputError(
-                f"scenarios {seen[stem]} and {path} would share the output directory {stem!r}"
-            )
-        seen[stem] = path
+def _progress_line(done: int, total: int, row: dict) -> str:
+    line = f"[{done}/{total}] {row['name']}: {row['outcome']}"
+    if row["outcome"] in ("refused", "crashed", "timeout"):
+        line += f" ({short_reason(row['reason'], LINE_REASON)})"
+    return line
 
 
-def _check_some_scenario_loads(paths: list[str]) -> None:
-    """A batch none of whose scenarios loads has nothing to run: bad input, one line.
+def run_batch(
+    scenarios: list[str],
+    out: str | Path,
+    jobs: int | None = 2,
+    progress=None,
+    *,
+    objects: list[str] | None = None,
+    template: Path | None = None,
+    mu: float | None = None,
+    timeout: float | None = None,
+    backend: str = "local",
+    ray_address: str | None = None,
+    force: bool = False,
+) -> BatchResult:
+    """Run every scenario file and object file; the rows, summaries in ``out``.
 
-    When at least one loads, the others become rows with exit 2 (one failure stops nothing).
+    Progress goes to ``progress`` (default: sys.stderr at the time of the call). ``jobs``
+    is the number of workers (None with Ray: all its CPUs).
     """
-    from executor.scenario.file import load_scenario
-    from fcgrasp.errors import FcgraspError
+    from tqdm import tqdm
 
-    errors = []
-    for path in paths:
-        try:
-            load_scenario(path)
-            return
-        except FcgraspError as error:
-            message = str(error)  # most name their file; a mesh's or URDF's names the key
-            errors.append(message if message.startswith(str(path)) else f"{path}: {message}")
-    more = f" (none of the {len(errors)} scenarios loads)" if len(errors) > 1 else ""
-    raise InputError(f"{errors[0]}{more}")
+    from executor.scenario.batch_summary import (
+        RowLog,
+        check_settings,
+        finished_rows,
+        write_summaries,
+    )
 
-
-def run_batch(paths: list[str], out: str | Path, jobs: int = 2, progress=None) -> list[dict]:
-    """Run every scenario with ``jobs`` processes; rows in input order, summary.csv in ``out``.
-
-    Progress lines go to ``progress`` (default: sys.stderr at the time of the call).
-    """
     progress = sys.stderr if progress is None else progress
-    _check_distinct_names(paths)
+    out = Path(out)
+    todo = make_jobs(list(map(str, scenarios)), list(objects or []), out, template, mu)
+    check_some_job_loads(todo)  # before the folder is made: a batch of nothing leaves none
+    if backend == "ray":
+        from executor.scenario.batch_ray import _ray
+
+        _ray()  # Ray missing is one line, before anything is written
     out = make_output_dir(out, "output directory")
-    _check_some_scenario_loads(paths)
-    rows: dict[str, dict] = {}
-    # Never more processes than scenarios: with fork, the pool starts all of them up front.
-    with ProcessPoolExecutor(max_workers=max(1, min(jobs, len(paths)))) as pool:
-        futures = {pool.submit(run_one, str(p), str(out)): str(p) for p in paths}
-        for done, future in enumerate(as_completed(futures), start=1):
-            path = futures[future]
-            rows[path] = future.result()
-            row = rows[path]
-            verdict = "held" if row["held"] else ("error" if row["exit"] > 1 else "not held")
-            progress.write(f"[{done}/{len(paths)}] {row['scenario']}: {verdict}\n")
-            progress.flush()
-    ordered = [rows[str(p)] for p in paths]
-    with open(out / "summary.csv", "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(ordered)
-    return ordered
+    settings = {"template": todo[0].template or None, "mu": mu}
+    check_settings(out, settings, force)
+    earlier = {} if force else finished_rows(out)
+    rows = {
+        job.name: earlier[job.name]
+        for job in todo
+        if job.name in earlier and earlier[job.name].get("input") == job.source
+    }
+    to_run = [job for job in todo if job.name not in rows]
+    started = time.perf_counter()
+    log = RowLog(out)
+    bar = tqdm(total=len(todo), initial=len(rows), file=progress, unit="object", disable=None)
+    bar.set_postfix_str(bar_counts(rows.values()))
+
+    def on_row(row: dict) -> None:
+        log.add(row)
+        rows[row["name"]] = row
+        for warning in row.get("warnings", []):
+            bar.write(f"fcgrasp: warning: {row['name']}: {warning}", file=progress)
+        bar.write(_progress_line(len(rows), len(todo), row), file=progress)
+        bar.update(1)
+        bar.set_postfix_str(bar_counts(rows.values()))
+
+    try:
+        interrupted = _run_backend(backend, to_run, jobs, timeout, on_row, ray_address)
+    finally:
+        bar.close()
+        log.close()
+    ordered = [rows[job.name] for job in todo if job.name in rows]
+    meta = {
+        "settings": {**settings, "timeout": timeout},
+        "backend": backend,
+        "jobs": jobs,
+        "objects": len(todo),
+        "finished": len(ordered),
+        "skipped": len(todo) - len(to_run),
+        "interrupted": interrupted,
+        "wall_seconds": round(time.perf_counter() - started, 3),
+    }
+    write_summaries(out, ordered, meta)
+    return BatchResult(ordered, len(todo), len(todo) - len(to_run), interrupted, out)
+
+
+def _run_backend(backend: str, jobs: list[Job], workers, timeout, on_row, ray_address) -> bool:
+    """Run ``jobs`` on the backend named; True when interrupted."""
+    if not jobs:
+        return False
+    if backend == "ray":
+        from executor.scenario.batch_ray import run_ray
+
+        return run_ray(jobs, workers, timeout, on_row, ray_address)
+    from executor.scenario.batch_local import run_local
+
+    return run_local(jobs, workers or 1, timeout, on_row)

@@ -272,17 +272,28 @@ def _validate(document: dict) -> None:
             _check_type(f"{section}.{key}", item, _SCHEMA[section][key])
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file."""
+def read_scenario_document(path: str | Path) -> dict:
+    """A scenario file's TOML document, not yet validated (:func:`scenario_from_document`)."""
     path = Path(path)
     try:
-        document = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except FileNotFoundError:
         raise InputError(f"{path}: no such scenario file") from None
     except (OSError, UnicodeDecodeError) as error:
         raise InputError(f"{path}: cannot read ({error})") from None
     except tomllib.TOMLDecodeError as error:
         raise InputError(f"{path}: not valid TOML ({error})") from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file."""
+    return scenario_from_document(read_scenario_document(path), Path(path))
+
+
+def scenario_from_document(document: dict, path: Path) -> Scenario:
+    """Validate a scenario document; ``path`` is the file its relative paths start from and
+    whose stem is the default name (``fcgrasp batch --objects`` builds one per object from a
+    template)."""
     _validate(document)
     obj = document.get("object", {})
     mesh_key, mesh = _object_file(path, obj)

@@ -211,7 +211,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
     from executor.reaching.report import document as reach_document
     from executor.scenario.choice import choose, label
     from executor.scenario.object_mass import run_mass, warn_urdf_inertia
-    from executor.sim.object_body import mass_properties
+    from executor.sim.object_body import default_cache_dir, mass_properties
     from executor.sim.run_loop import simulate
     from executor.sim.types import GraspToExecute
     from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE
@@ -334,7 +334,7 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
         polyhedron.mesh, properties, scenario.mu, pose, chosen.q,
         solution.forces, grasp.points, grasp.normals, approach,
     )  # fmt: skip
-    cache = cache_dir if cache_dir is not None else scenario.path.parent / ".cache"
+    cache = cache_dir if cache_dir is not None else default_cache_dir()  # never beside inputs
     simulated = simulate(hand, to_execute, scenario.settings, out_dir=out, cache_dir=cache)
     timing["simulate"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - started

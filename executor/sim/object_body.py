@@ -11,7 +11,10 @@ Collision shape: a convex mesh is the convex hull of its vertices
 cut into convex pieces exactly (:func:`convex_pieces`: planes of faces at its
 reflex edges, each side of a cut split into its connected bodies), written as
 one OBJ of parts (one ``o`` per piece, one convex hull each in Bullet) and
-cached on disk by a hash of the mesh and of :data:`EXACT_VERSION`. V-HACD
+cached on disk (:func:`default_cache_dir`, the user's cache directory, never beside the
+input files) by a hash of the mesh and of the decomposition's settings. Each cache file
+starts with a line holding the SHA-256 of the rest: a file that does not match it (emptied,
+cut short) or that Bullet does not load is built again, never trusted. V-HACD
 (``pybullet.vhacd``) is the fallback when that fails (a mesh that would need
 more than :data:`MAX_PIECES` pieces, or a piece that is not convex after all);
 its console chatter goes to a log file beside the cache, not to our
@@ -33,6 +36,9 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
+import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,6 +46,7 @@ import numpy as np
 import trimesh
 
 from executor.native_output import redirected_output
+from fcgrasp.errors import FcgraspWarning
 
 WOOD_DENSITY = 700.0
 """kg/m³, the default density of a scenario's object."""
@@ -52,7 +59,68 @@ EXACT_VERSION = "exact-2"
 no cache serves a decomposition the new one would not make. 2: each side of a cut is split
 into its connected bodies (version 1 kept both arms of a U as one piece, hulled into a block)."""
 VHACD_VERSION = "vhacd-1"
-"""Version of :func:`vhacd_parts` (its parameters), part of its cache key."""
+"""Version of :func:`vhacd_parts`, part of its cache key."""
+VHACD_RESOLUTION = 100_000
+"""V-HACD's voxel resolution, part of its cache key."""
+CACHE_HEADER = "# fcgrasp cache sha256 "
+"""First line of every cache file, followed by the SHA-256 (hex) of the rest of the file."""
+
+
+def default_cache_dir() -> Path:
+    """Where decompositions are cached: the user's cache directory (platformdirs:
+    ``$XDG_CACHE_HOME/fcgrasp/convex``, by default ``~/.cache/fcgrasp/convex`` on Linux)."""
+    from platformdirs import user_cache_path
+
+    return user_cache_path("fcgrasp", appauthor=False) / "convex"
+
+
+_FALLBACK_DIRS: dict[Path, Path] = {}
+"""Per process: a cache directory that cannot be written -> the temporary one used instead."""
+
+
+def writable_cache_dir(cache_dir: Path) -> Path:
+    """``cache_dir``, created if needed; when it cannot be written (read-only, a file in the
+    way), a temporary directory of this process instead, with a one-line warning (once)."""
+    cache_dir = Path(cache_dir)
+    if cache_dir in _FALLBACK_DIRS:
+        return _FALLBACK_DIRS[cache_dir]
+    try:
+        cache_dir.mkdir(parents=True, exist_ok=True)
+        if os.access(cache_dir, os.W_OK | os.X_OK):
+            return cache_dir
+        reason = "not writable"
+    except OSError as error:
+        reason = error.strerror or str(error)
+    fallback = Path(tempfile.mkdtemp(prefix="fcgrasp-convex-"))
+    _FALLBACK_DIRS[cache_dir] = fallback
+    warnings.warn(
+        f"cache directory {cache_dir}: {reason}; convex decompositions are kept in "
+        f"{fallback} for this process only",
+        FcgraspWarning,
+        stacklevel=2,
+    )
+    return fallback
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def store_cached(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` after its checksum line, atomically (parallel runs never
+    read a half-written file)."""
+    partial = path.with_suffix(f".{os.getpid()}.partial")
+    partial.write_text(f"{CACHE_HEADER}{_digest(text)}\n{text}")
+    partial.replace(path)
+
+
+def cached_intact(path: Path) -> bool:
+    """Whether ``path`` exists and its content matches its checksum line."""
+    try:
+        header, _, text = path.read_text().partition("\n")
+    except (OSError, UnicodeDecodeError):
+        return False
+    return header.startswith(CACHE_HEADER) and header[len(CACHE_HEADER) :] == _digest(text)
 
 
 @dataclass(frozen=True, eq=False)
@@ -183,23 +251,32 @@ def _convex_pieces_of_body(mesh: trimesh.Trimesh, limit: int) -> list[trimesh.Tr
     return pieces
 
 
-def _mesh_key(vertices_b: np.ndarray, triangles: np.ndarray, version: str) -> str:
-    """A cache key: a hash of the mesh and of the version of the algorithm that decomposes it."""
+def _mesh_key(vertices_b: np.ndarray, triangles: np.ndarray, settings: str) -> str:
+    """A cache key: a hash of the mesh's content and of the decomposition's settings."""
     return hashlib.sha256(
-        version.encode()
+        settings.encode()
         + np.round(vertices_b, 9).tobytes()
         + np.asarray(triangles, np.int64).tobytes()
     ).hexdigest()[:16]
 
 
-def exact_parts(vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path) -> Path | None:
-    """An OBJ of the exact convex pieces of a body-frame mesh (cached), or None."""
-    cache_dir.mkdir(parents=True, exist_ok=True)
-    out = cache_dir / f"convex_{_mesh_key(vertices_b, triangles, EXACT_VERSION)}.obj"
-    if out.exists():
+def exact_parts(
+    vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path, rebuild: bool = False
+) -> Path | None:
+    """An OBJ of the exact convex pieces of a body-frame mesh, or None (both cached: the
+    answer None as a ``.none`` file).
+
+    ``rebuild`` ignores a cached file (one Bullet did not load)."""
+    cache_dir = writable_cache_dir(cache_dir)
+    key = _mesh_key(vertices_b, triangles, f"{EXACT_VERSION} max_pieces={MAX_PIECES}")
+    out, failed = cache_dir / f"convex_{key}.obj", cache_dir / f"convex_{key}.none"
+    if not rebuild and cached_intact(out):
         return out
+    if not rebuild and cached_intact(failed):  # the search for pieces takes seconds: once
+        return None
     pieces = convex_pieces(trimesh.Trimesh(vertices_b, triangles, process=True))
     if pieces is None:
+        store_cached(failed, f"no exact decomposition in at most {MAX_PIECES} pieces\n")
         return None
     lines, offset = [], 1
     for k, piece in enumerate(pieces):
@@ -207,31 +284,55 @@ def exact_parts(vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path) 
         lines.extend(f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in piece.vertices)
         lines.extend(f"f {a + offset} {b + offset} {c + offset}" for a, b, c in piece.faces)
         offset += len(piece.vertices)
-    partial = out.with_suffix(f".{os.getpid()}.obj")
-    partial.write_text("\n".join(lines) + "\n")
-    partial.replace(out)  # atomic: parallel runs never read a half-written file
+    store_cached(out, "\n".join(lines) + "\n")
     return out
 
 
 def vhacd_parts(
-    vertices_b: np.ndarray, triangles: np.ndarray, cache_dir: Path, client: int
+    vertices_b: np.ndarray,
+    triangles: np.ndarray,
+    cache_dir: Path,
+    client: int,
+    rebuild: bool = False,
 ) -> Path:
     """The V-HACD decomposition (an OBJ of convex parts) of a body-frame mesh, cached."""
     import pybullet as p
 
-    key = _mesh_key(vertices_b, triangles, VHACD_VERSION)
-    cache_dir.mkdir(parents=True, exist_ok=True)
+    cache_dir = writable_cache_dir(cache_dir)
+    key = _mesh_key(vertices_b, triangles, f"{VHACD_VERSION} resolution={VHACD_RESOLUTION}")
     out = cache_dir / f"vhacd_{key}.obj"
-    if out.exists():
+    if not rebuild and cached_intact(out):
         return out
-    source = cache_dir / f"mesh_{key}.obj"
+    pid = os.getpid()
+    source = cache_dir / f"mesh_{key}.{pid}.obj"
     trimesh.Trimesh(vertices_b, triangles, process=False).export(source)
     log = cache_dir / "vhacd.log"
-    partial = cache_dir / f"vhacd_{key}.{os.getpid()}.obj"
-    with redirected_output(log):
-        p.vhacd(str(source), str(partial), str(log), resolution=100000, physicsClientId=client)
-    partial.replace(out)  # atomic: parallel runs never read a half-written file
+    partial = cache_dir / f"vhacd_{key}.{pid}.obj"
+    try:
+        with redirected_output(log):
+            p.vhacd(
+                str(source), str(partial), str(log),
+                resolution=VHACD_RESOLUTION, physicsClientId=client,
+            )  # fmt: skip
+        store_cached(out, partial.read_text())
+    finally:
+        source.unlink(missing_ok=True)
+        partial.unlink(missing_ok=True)
     return out
+
+
+def _parts_shape(client: int, parts: Path, rebuild: Callable[[], Path | None]) -> int:
+    """Bullet's collision shape of an OBJ of parts; a cached file that Bullet does not load
+    is built again (``rebuild``) once."""
+    import pybullet as p
+
+    try:
+        return p.createCollisionShape(p.GEOM_MESH, fileName=str(parts), physicsClientId=client)
+    except p.error:
+        parts = rebuild()
+        if parts is None:
+            raise
+        return p.createCollisionShape(p.GEOM_MESH, fileName=str(parts), physicsClientId=client)
 
 
 def create_object_body(
@@ -240,11 +341,12 @@ def create_object_body(
     properties: MassProperties,
     mu: float,
     pose: np.ndarray,
-    cache_dir: Path,
+    cache_dir: Path | None = None,
 ) -> tuple[int, bool]:
     """The object's body at world pose T_WO ``pose``; returns (body id, collision shape).
 
-    The shape is "convex hull", "exact convex pieces" or "V-HACD".
+    The shape is "convex hull", "exact convex pieces" or "V-HACD"; a concave object's
+    pieces are cached in ``cache_dir`` (None: :func:`default_cache_dir`).
     """
     import pybullet as p
 
@@ -256,10 +358,13 @@ def create_object_body(
             p.GEOM_MESH, vertices=vertices_b.tolist(), physicsClientId=client
         )
     else:
+        cache_dir = default_cache_dir() if cache_dir is None else Path(cache_dir)
         kind, parts = "exact convex pieces", exact_parts(vertices_b, mesh.faces, cache_dir)
+        rebuild = lambda: exact_parts(vertices_b, mesh.faces, cache_dir, rebuild=True)  # noqa: E731
         if parts is None:
             kind, parts = "V-HACD", vhacd_parts(vertices_b, mesh.faces, cache_dir, client)
-        shape = p.createCollisionShape(p.GEOM_MESH, fileName=str(parts), physicsClientId=client)
+            rebuild = lambda: vhacd_parts(vertices_b, mesh.faces, cache_dir, client, True)  # noqa: E731
+        shape = _parts_shape(client, parts, rebuild)
     visual = p.createVisualShape(
         p.GEOM_MESH,
         vertices=vertices_b.tolist(),

@@ -115,7 +115,7 @@ def test_the_cache_key_has_the_algorithms_version(tmp_path, monkeypatch):
     stale = tmp_path / f"convex_{old_key}.obj"
     stale.write_text("stale\n")
     out = exact_parts(vertices, faces, tmp_path)
-    assert out != stale and out.read_text().count("\no piece_") + 1 == 3
+    assert out != stale and out.read_text().count("o piece_") == 3
     # a new version, a new file
     monkeypatch.setattr(sim_object, "EXACT_VERSION", "exact-test")
     assert exact_parts(vertices, faces, tmp_path) != out
