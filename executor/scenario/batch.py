@@ -106,7 +106,8 @@ def run_batch(
 
         _ray()  # Ray missing is one line, before anything is written
     out = make_output_dir(out, "output directory")
-    settings = {"template": todo[0].template or None, "mu": mu}
+    text = next((job.template for job in todo if job.kind == "object"), "")
+    settings = {"template": text or None, "mu": mu}  # what the rows depend on, beyond inputs
     check_settings(out, settings, force)
     earlier = {} if force else finished_rows(out)
     rows = {

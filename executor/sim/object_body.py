@@ -274,7 +274,7 @@ def exact_parts(
         return out
     if not rebuild and cached_intact(failed):  # the search for pieces takes seconds: once
         return None
-    pieces = convex_pieces(trimesh.Trimesh(vertices_b, triangles, process=True))
+    pieces = convex_pieces(trimesh.Trimesh(vertices_b, triangles, process=True), MAX_PIECES)
     if pieces is None:
         store_cached(failed, f"no exact decomposition in at most {MAX_PIECES} pieces\n")
         return None
@@ -323,16 +323,24 @@ def vhacd_parts(
 
 def _parts_shape(client: int, parts: Path, rebuild: Callable[[], Path | None]) -> int:
     """Bullet's collision shape of an OBJ of parts; a cached file that Bullet does not load
-    is built again (``rebuild``) once."""
+    is built again (``rebuild``) once, and read under a fresh name (Bullet remembers a
+    file name that failed)."""
+    import shutil
+
     import pybullet as p
 
     try:
         return p.createCollisionShape(p.GEOM_MESH, fileName=str(parts), physicsClientId=client)
     except p.error:
-        parts = rebuild()
-        if parts is None:
+        rebuilt = rebuild()
+        if rebuilt is None:
             raise
-        return p.createCollisionShape(p.GEOM_MESH, fileName=str(parts), physicsClientId=client)
+    fresh = rebuilt.with_name(f"{rebuilt.stem}.{os.getpid()}.reload.obj")
+    shutil.copyfile(rebuilt, fresh)
+    try:
+        return p.createCollisionShape(p.GEOM_MESH, fileName=str(fresh), physicsClientId=client)
+    finally:
+        fresh.unlink(missing_ok=True)
 
 
 def create_object_body(
