@@ -6,7 +6,8 @@ patch of a tessellated surface has tens of triangles; Hertel and Mehlhorn's
 greedy merge removes every diagonal whose two sides still form a convex
 polygon, which leaves at most four times the minimum number of convex pieces
 (Hertel & Mehlhorn 1983) and, on random_urdfs objects, about half as many
-pieces as triangles (object 976: 716 triangles, 375 pieces; its plan 2.99 → 1.84 s). The pieces tile the same region as the triangles, vertex for vertex.
+pieces as triangles (object 976: 716 triangles, 375 pieces; its plan 2.99 →
+1.84 s). The pieces tile the same region as the triangles, vertex for vertex.
 """
 
 from __future__ import annotations

@@ -284,16 +284,11 @@ def naming_file(path: Path):
         raise InputError(f"{path}: {error}") from None
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Read and validate a scenario file; every error names the file and the key."""
+def read_scenario_document(path: str | Path) -> dict:
+    """A scenario file's TOML document, not yet validated (:func:`scenario_from_document`)."""
     path = Path(path)
-    with naming_file(path):
-        return _scenario(path)
-
-
-def _scenario(path: Path) -> Scenario:
     try:
-        document = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except FileNotFoundError:
         raise InputError(f"{path}: no such scenario file") from None
     except (OSError, UnicodeDecodeError) as error:
@@ -302,6 +297,19 @@ def _scenario(path: Path) -> Scenario:
         raise InputError(f"{path}: not valid TOML ({error})") from None
     except RecursionError:
         raise InputError(f"{path}: not valid TOML (arrays or tables nested too deeply)") from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file; every error names the file and the key."""
+    path = Path(path)
+    with naming_file(path):
+        return scenario_from_document(read_scenario_document(path), path)
+
+
+def scenario_from_document(document: dict, path: Path) -> Scenario:
+    """Validate a scenario document; ``path`` is the file its relative paths start from and
+    whose stem is the default name (``fcgrasp batch --objects`` builds one per object from a
+    template)."""
     _validate(document)
     obj = document.get("object", {})
     mesh_key, mesh = _object_file(path, obj)

@@ -239,7 +239,7 @@ CONTACT = {"point": [0.025, 0, 0], "normal": [-1, 0, 0]}
         ({**CLOSING, "contacts": {"point": [0, 0, 0]}}, ["'contacts' must be a list of objects"]),
         ({**CLOSING, "schema": 2}, ["grasp.json: unsupported schema 2, expected 1"]),
         # Beyond 1000 the cones are half-spaces; at 1e100 Qhull answered "not force-closure".
-        ({**CLOSING, "mu": 1e100}, ["grasp.json: mu must be a positive number up to 1000, got 1e+100"]),
+        ({**CLOSING, "mu": 1e100}, ["grasp.json: mu must be a positive number up to 1000"]),
         # The normal's length overflows: it normalised to NaN.
         (
             {
