@@ -7,8 +7,14 @@ surface's normals. Prints the outcome table (grasp, no grasp with reasons, refus
 with reasons, timeouts), CPU-time percentiles, and with ``--write`` replaces its section of
 docs/dataset.md (the rest of that page is kept).
 
+``--run DIR`` also runs the same objects end to end (``fcgrasp batch --objects``:
+plan, reach, forces, simulation, with each URDF's mass and no disturbance) into DIR,
+and prints held, dropped, unreachable and no grasp, and the held rate of the grasps
+that reach found reachable.
+
     python benchmarks/bench_dataset.py                     # all 1,000
     python benchmarks/bench_dataset.py --sample 100 --seed 1 --jobs 2
+    python benchmarks/bench_dataset.py --sample 100 --seed 7 --run /tmp/held100
 """
 
 from __future__ import annotations
@@ -25,6 +31,9 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+
+RUN_TIMEOUT = 180.0
+"""Wall seconds an end-to-end run may take (``fcgrasp batch --timeout``)."""
 
 DOCS = Path(__file__).resolve().parent.parent / "docs" / "dataset.md"
 
@@ -170,6 +179,7 @@ def main() -> None:
     parser.add_argument("--timeout", type=float, default=60.0, help="CPU seconds an object")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--write", action="store_true", help="write docs/dataset.md")
+    parser.add_argument("--run", metavar="DIR", help="also run every object end to end into DIR")
     args = parser.parse_args()
     paths = dataset()
     if args.sample is not None:
@@ -180,14 +190,39 @@ def main() -> None:
     with multiprocessing.get_context("fork").Pool(args.jobs) as pool:
         rows = list(pool.imap(plan_one, jobs, chunksize=4))
     table = summarise(rows, time.perf_counter() - start, args.jobs)
+    if args.run:
+        table += "\n\n" + run_table(paths, args.run, args.mu, args.jobs)
     print(table)
     if args.write:
         command = "python benchmarks/bench_dataset.py " + " ".join(
             f"--{k.replace('_', '-')} {v}"
             for k, v in vars(args).items()
-            if v is not None and k not in ("write",)
+            if v is not None and k not in ("write", "run")
         )
         write_section(DOCS, _section(table, command))
+
+
+def run_table(paths: list[str], out: str, mu: float, jobs: int) -> str:
+    """The objects run end to end by ``fcgrasp batch --objects`` (resumed in ``out``):
+    outcome counts and the held rate of the grasps reach found reachable."""
+    from executor.scenario.batch import run_batch
+
+    start = time.perf_counter()
+    rows = run_batch([], out, jobs, objects=paths, mu=mu, timeout=RUN_TIMEOUT).rows
+    counts = collections.Counter(row["outcome"] for row in rows)
+    reached = counts["held"] + counts["dropped"] + counts["infeasible"]
+    lines = ["| end to end (`fcgrasp batch --objects`) | objects |", "|---|---|"]
+    for outcome in ("held", "dropped", "infeasible", "unreachable", "no grasp", "refused",
+                    "timeout", "crashed"):  # fmt: skip
+        lines.append(f"| {outcome} | {counts[outcome]} |")
+    rate = f"{100 * counts['held'] / reached:.1f} %" if reached else "none reached"
+    lines += [
+        "",
+        f"Held of the reachable grasps (held + dropped + infeasible): {counts['held']} of "
+        f"{reached}, {rate}. {len(rows)} objects in {time.perf_counter() - start:.0f} s of "
+        f"wall time on {jobs} worker(s).",
+    ]
+    return "\n".join(lines)
 
 
 BEGIN = "<!-- bench_dataset.py: begin -->"
