@@ -142,8 +142,13 @@ def summarise(rows: list[dict], wall: float, jobs: int) -> str:
     for outcome in ("grasp", "no grasp", "refused", "timeout", "crashed"):
         lines.append(f"| {outcome} | {counts[outcome]} | {100 * counts[outcome] / total:.1f} % |")
     grasped = [row for row in rows if row["outcome"] == "grasp"]
-    failed_recheck = sum(1 for row in grasped if not row["rechecked"])
-    lines += ["", f"Grasps that fail the re-check on the true mesh: {failed_recheck}.", ""]
+    failed_recheck = [row["object"] for row in grasped if not row["rechecked"]]
+    named = f" ({', '.join(failed_recheck)})" if failed_recheck else ""
+    lines += [
+        "",
+        f"Grasps that fail the re-check on the true mesh: {len(failed_recheck)}{named}.",
+        "",
+    ]
     reasons = collections.Counter(
         (row["outcome"], row["reason"]) for row in rows if row["outcome"] != "grasp"
     )

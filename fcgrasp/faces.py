@@ -22,6 +22,10 @@ from fcgrasp.polyhedron import Face
 DEFAULT_ANGLE_TOLERANCE = np.radians(0.01)
 """Default coplanarity tolerance (radians): exact CAD-style meshes need no more."""
 
+FLAT_SPREAD = 1e-9
+"""A face whose triangle normals all lie within this angle (radians) of its normal is flat:
+its spread is 0 (float rounding of exactly coplanar triangles stays near 1e-15)."""
+
 
 def group_faces(mesh: trimesh.Trimesh, angle_tolerance: float) -> np.ndarray:
     """Label each triangle with its planar face id, numbered by first triangle index.
@@ -95,6 +99,7 @@ def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
     np.add.at(centroids, labels, triangles.mean(axis=1) * areas[:, None])
     centroids /= face_area[:, None]
     offsets = np.einsum("ij,ij->i", inward, centroids)
+    spreads = _spreads(-np.asarray(mesh.face_normals), labels, inward).tolist()
 
     sizes = np.bincount(labels, minlength=count)
     order = np.argsort(labels, kind="stable")
@@ -129,9 +134,24 @@ def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
                 centroid=centroid_rows[face_id],
                 offset=face_offsets[face_id],
                 triangles=face_triangles[face_id],
+                spread=spreads[face_id],
             )
         )
     return tuple(faces)
+
+
+def _spreads(normals: np.ndarray, labels: np.ndarray, face_normals: np.ndarray) -> np.ndarray:
+    """Each face's largest angle between its triangles' inward normals and its own, 0 below
+    :data:`FLAT_SPREAD`: a face bent within the coplanarity tolerance gets its contacts
+    mapped onto its true triangles and the cone reduced by this angle, as a patch does."""
+    along = face_normals[labels]
+    sine = np.linalg.norm(np.cross(normals, along), axis=1)
+    angles = np.arctan2(sine, np.einsum("ij,ij->i", normals, along))
+    angles[np.linalg.norm(normals, axis=1) == 0] = 0.0  # a triangle of no area has no normal
+    spreads = np.zeros(len(face_normals))
+    np.maximum.at(spreads, labels, angles)
+    spreads[spreads <= FLAT_SPREAD] = 0.0
+    return spreads
 
 
 def _boundary_loops(

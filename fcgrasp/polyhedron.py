@@ -30,9 +30,9 @@ class Face:
     ``holes`` are inner boundaries (clockwise seen from outside). The plane is
     ``normal · x = offset`` with ``normal`` the inward unit normal n_i.
     ``triangles`` holds the face's triangles as a (t, 3, 3) array. ``spread`` is the
-    largest angle between a triangle's normal and ``normal`` for a planar patch of a
-    tessellated surface (:mod:`fcgrasp.patches`), 0 for a face planar within the
-    coplanarity tolerance.
+    largest angle between a triangle's normal and ``normal``: for a planar patch of a
+    tessellated surface (:mod:`fcgrasp.patches`), or a face bent within the coplanarity
+    tolerance; 0 for a flat face (:data:`fcgrasp.faces.FLAT_SPREAD`).
     """
 
     id: int

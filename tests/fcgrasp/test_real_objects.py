@@ -233,3 +233,27 @@ def test_random_urdfs_objects_plan_with_grasps_verified_on_the_true_mesh():
 
 def _arrays(mesh):
     return np.asarray(mesh.vertices), np.asarray(mesh.faces)
+
+
+def test_a_face_bent_within_the_coplanarity_tolerance_is_planned_on_its_true_triangles():
+    # A 5 cm cube whose top corner (+,+,+) is raised 3 um: the top's two triangles meet at
+    # 0.005 deg, within the 0.01 deg tolerance, so they stay one face, with that spread.
+    cube = trimesh.creation.box(extents=(0.05, 0.05, 0.05))
+    vertices = np.array(cube.vertices)
+    corner = np.flatnonzero((vertices > 0).all(axis=1))[0]
+    vertices[corner, 2] += 3e-6
+    polyhedron = polyhedron_from_arrays(vertices, np.asarray(cube.faces))
+    (top,) = [face for face in polyhedron.faces if face.normal[2] < -0.999]
+    assert len(polyhedron.faces) == 6
+    assert 0 < top.spread < math.radians(0.01)
+    flat = [face for face in polyhedron.faces if face.id != top.id and face.normal[0] > 0.999]
+    assert flat[0].spread == 0.0  # the -x side did not move
+    result = plan(polyhedron.with_support_faces([]), 0.5, top_k=10)
+    on_top = [g for g in result.grasps if top in g.face_set.faces]
+    assert on_top
+    for grasp in on_top:
+        k = list(grasp.face_set.faces).index(top)
+        triangles = top.triangles
+        cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+        inward = -cross / np.linalg.norm(cross, axis=1, keepdims=True)
+        assert np.min(np.linalg.norm(inward - grasp.normals[k], axis=1)) < 1e-12
