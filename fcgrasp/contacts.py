@@ -68,7 +68,7 @@ def _meeting_point(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict
             continue
         t = (c_i[0] - p_m[0]) / direction[0]
         candidates.append(p_m + t * direction)
-    inside = [c is not None and convex.contains(plane.p_region, c, tol.length) for c in candidates]
+    inside = [c is not None and convex.contains(plane.p_region, c, tol.tie) for c in candidates]
     details = {"P_m": p_m, "P_m1": candidates[0], "P_m2": candidates[1]}
     if inside[0] and inside[1]:
         distances = [np.linalg.norm(c - c_i) for c in candidates]
@@ -87,7 +87,7 @@ def _meeting_point(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict
 def _line_meets_segment(point, direction, segment: np.ndarray, tol: Tolerances) -> np.ndarray:
     """Where the line through ``point`` with ``direction`` meets the segment (end points).
 
-    A line passing within ``tol.length`` of an end meets the segment there
+    A line passing within ``tol.tie`` of an end meets the segment there
     (P_I on a corner of P^p sends its line through an end of a_i). A force
     line parallel to its segment would run along the face, which a normal
     projected on Π_p never does; it counts as a miss.
@@ -96,7 +96,7 @@ def _line_meets_segment(point, direction, segment: np.ndarray, tol: Tolerances) 
     normal = np.array([-direction[1], direction[0]]) / np.hypot(direction[0], direction[1])
     side_start, side_end = float((start - point) @ normal), float((end - point) @ normal)
     low, high = min(side_start, side_end), max(side_start, side_end)
-    if side_start == side_end or low > tol.length or high < -tol.length:
+    if side_start == side_end or low > tol.tie or high < -tol.tie:
         raise GraspPlaneError("4.1: a force line from P_I misses its segment a_i")
     weight = min(1.0, max(0.0, side_start / (side_start - side_end)))
     return start + weight * (end - start)
@@ -125,7 +125,7 @@ def _double(plane: GraspPlane, tol: Tolerances) -> tuple[np.ndarray, dict]:
     target_x = p3[0] - side * d_m
     piece = trimmed[near]
     lo, hi = sorted(piece[:, 0])
-    if lo - tol.length <= target_x <= hi + tol.length:
+    if lo - tol.tie <= target_x <= hi + tol.tie:
         p_near = np.array([target_x, _y_at(piece, target_x)])
     else:  # the end of a'_near on the other side of L_p3, farthest from it
         p_near = np.array([lo if side > 0 else hi, _y_at(piece, lo if side > 0 else hi)])

@@ -52,7 +52,7 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     frame_s = frame_from_x(first.lift(direction_2d), n3)
     verdict = Verdict(faces, tol, frame_s)
     pieces_s = project_pieces(faces, frame_s)
-    f_band = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.length)
+    f_band = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.tie)
     if f_band is None:
         return verdict("3.2 double: F^s_ig empty")
     return verdict(
@@ -66,9 +66,9 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
 def _double_containment_stage(a1, a2, a3, tol: Tolerances) -> str:
     """Steps 3-4 for double sets: the hull containment and the ray r_c test."""
     hull1, hull2 = a1.convex_hull, a2.convex_hull
-    if planar.region_inside(hull1, hull2, tol.area):
+    if planar.region_inside(hull1, hull2, tol.tie * hull1.length):
         small, big, name = a1, a2, "A^s_2"
-    elif planar.region_inside(hull2, hull1, tol.area):
+    elif planar.region_inside(hull2, hull1, tol.tie * hull2.length):
         small, big, name = a2, a1, "A^s_1"
     else:
         return "accepted"
@@ -93,8 +93,8 @@ def _bridge_edge_direction(hull, small, big, c3, tol: Tolerances) -> np.ndarray:
     ring = np.asarray(hull.exterior.coords)[:-1]
     best, best_distance = None, np.inf
     for start, end in zip(ring, np.roll(ring, -1, axis=0), strict=True):
-        on_small = [small.distance(shapely.Point(p)) <= tol.length for p in (start, end)]
-        on_big = [big.distance(shapely.Point(p)) <= tol.length for p in (start, end)]
+        on_small = [small.distance(shapely.Point(p)) <= tol.tie for p in (start, end)]
+        on_big = [big.distance(shapely.Point(p)) <= tol.tie for p in (start, end)]
         if (on_small[0] and on_big[1]) or (on_big[0] and on_small[1]):
             distance = LineString([start, end]).distance(shapely.Point(c3))
             if distance < best_distance:

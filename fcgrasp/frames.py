@@ -23,6 +23,7 @@ from shapely.geometry.base import BaseGeometry
 
 from fcgrasp import convex, planar
 from fcgrasp.polyhedron import Face, cross
+from fcgrasp.tolerances import TIE
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,9 +131,13 @@ class FaceMap:
 
     @property
     def edge_on(self) -> bool:
-        """Is the face seen edge-on (its projection a segment, the map not invertible)?"""
+        """Is the face seen edge-on (its projection a segment, the map not invertible)?
+
+        The determinant is the cosine between the face and the plane (the ratio of the
+        areas): within :data:`~fcgrasp.tolerances.TIE` of 0, float32 noise of the normal.
+        """
         scale = max(abs(self.m00), abs(self.m01), abs(self.m10), abs(self.m11))
-        return abs(self.determinant) <= 1e-9 * scale**2
+        return abs(self.determinant) <= TIE * scale**2
 
     def inverse(self) -> FaceMap:
         """The map back from the plane to the face (not for an edge-on face)."""

@@ -81,7 +81,7 @@ def build_grasp_plane(
     frame_s = result.frame_s
     n3 = face_set.faces[2].normal
     com_s = frame_s.project(polyhedron.center_of_mass)
-    through_com = convex.contains(result.f_region, com_s, tol.length)
+    through_com = convex.contains(result.f_region, com_s, tol.tie)
     if through_com:
         anchor = polyhedron.center_of_mass
     else:

@@ -28,32 +28,42 @@ def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | Non
 def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | None:
     """The nesting verdict from the fingers' projections on a plane parallel to A3.
 
-    Only fingers whose projected bounding boxes nest can nest, so the
-    containment test (:func:`_inside`) runs for those alone.
+    Only fingers whose projected bounding boxes nest (within ``tol.tie``) can nest, so
+    the containment test (:func:`_inside`) runs for those alone. The side faces of a
+    prism project with exactly equal heights, so both tests must allow float noise.
     """
     boxes = []
     for pieces in pieces_s[:2]:
         xs = [x for piece in pieces for x, _ in piece]
         ys = [y for piece in pieces for _, y in piece]
         boxes.append((min(xs), min(ys), max(xs), max(ys)))
-    slack = tol.length
+    slack = tol.tie
     for inner, outer in ((0, 1), (1, 0)):
         (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[inner], boxes[outer]
         boxed = ax0 >= bx0 - slack and ay0 >= by0 - slack and ax1 <= bx1 + slack
         if (
             boxed
             and ay1 <= by1 + slack
-            and _inside(pieces_s[inner], pieces_s[outer], faces, frame, (inner, outer), tol)
+            and _inside(
+                pieces_s[inner],
+                pieces_s[outer],
+                faces,
+                frame,
+                (inner, outer),
+                tol,
+                2 * (ax1 - ax0 + ay1 - ay0),
+            )
         ):
             return f"3.1: A^s_{inner + 1} inside A^s_{outer + 1}"
     return None
 
 
-def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) -> bool:
+def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances, perimeter) -> bool:
     """Is one projected face inside another? By areas of the convex pieces' overlaps.
 
-    ``inner`` lies in ``outer`` when the overlap leaves at most ``tol.area`` of
-    it outside (the pieces of each face are disjoint). A face seen edge-on (its
+    ``inner`` lies in ``outer`` when the overlap leaves outside it no more than a
+    sliver ``tol.tie`` wide along the perimeter of its bounding box (the pieces of each
+    face are disjoint): a border shared exactly moves by float noise. A face seen edge-on (its
     projection keeps at most :data:`~fcgrasp.tolerances.TIE` of its area: float
     noise leaves a sliver) is a segment; shapely decides its containment, and one
     along the border of the other projection (within ``tol.tie``) is not inside.
@@ -70,4 +80,4 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances) ->
         for other in outer
         if convex.area(other) > 0
     )
-    return area - overlap <= tol.area
+    return area - overlap <= tol.tie * perimeter

@@ -41,11 +41,13 @@ from fcgrasp.tolerances import TIE
 NON_PARALLEL, DOUBLE_OPPOSITE_PARALLEL, SIMPLE_OPPOSITE_PARALLEL = 0, 1, 2
 TYPE_NAMES = ("non-parallel", "double-opposite-parallel", "simple-opposite-parallel")
 
-COLLINEAR_TIPS = 1e-9
-"""|(n2 − n1) × (n3 − n1)| below this: the three tips lie on a line."""
+COLLINEAR_TIPS = TIE
+"""|(n2 − n1) × (n3 − n1)| below this: the three tips lie on a line (two normals equal
+within float32 noise, about 1e-6)."""
 
-PHI_MARGIN = 1e-9
-"""sin φ must be below sin α by this much: φ = α exactly is the boundary, not inside."""
+PHI_MARGIN = TIE
+"""sin φ must be below sin α by this much: φ = α is the boundary, not inside, and so is a
+φ that noise moved just below it."""
 
 
 class TooManySets(InputError):
@@ -190,7 +192,7 @@ def _classify(columns, gram, areas, mu, in_front):
     a_first = gram[a, thumb] <= gram[b, thumb] + TIE
     finger1, finger2 = np.where(a_first, a, b), np.where(a_first, b, a)
 
-    cos_alpha = np.cos(alpha) + 1e-12
+    cos_alpha = np.cos(alpha) + TIE  # opposite within noise of the cone's edge: not opposite
     opposite_count = (-g_ij > cos_alpha).astype(np.int8) + (-g_ik > cos_alpha) + (-g_jk > cos_alpha)
     kind = np.full(len(i), NON_PARALLEL)
     kind[opposite_count == 1] = SIMPLE_OPPOSITE_PARALLEL
@@ -220,7 +222,7 @@ def _arcs_span_plane(g_ij, g_ik, g_jk, sin_phi, alpha: float) -> np.ndarray:
     t1, t2, t3 = (np.arccos(np.clip((g - s2) * scale, -1.0, 1.0)) for g in (g_ij, g_ik, g_jk))
     largest = np.maximum(np.maximum(t1, t2), t3)
     rest = t1 + t2 + t3 - largest
-    widest_gap = np.where(rest - largest > 1e-9, largest, 2 * np.pi - largest)
+    widest_gap = np.where(rest - largest > TIE, largest, 2 * np.pi - largest)
     cos_phi = np.sqrt(np.maximum(1 - s2, 1e-300))
     beta = np.arccos(np.clip(np.cos(alpha) / cos_phi, -1.0, 1.0))
-    return widest_gap - 2 * beta < np.pi - 1e-12
+    return widest_gap - 2 * beta < np.pi - TIE

@@ -28,13 +28,16 @@ def as_region(points: np.ndarray, holes: list[np.ndarray] | tuple = (), tol: flo
     """A polygon from 2-D ring points, or the points' hull when it has no area (edge-on).
 
     The rings are projections of a valid face polygon: with area, the projection is an
-    invertible affine map, so the polygon is valid and is not checked again.
+    invertible affine map, so the polygon is valid up to rounding; a face with features
+    as small as its coordinates' float32 noise can come out self-touching, and is then
+    repaired (``make_valid``) so that shapely's overlays accept it.
     """
     points = np.asarray(points, dtype=float)
     x, y = points[:, 0], points[:, 1]
     area = 0.5 * abs(float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0]))
     if area > tol:
-        return Polygon(points, [np.asarray(h, dtype=float) for h in holes])
+        polygon = Polygon(points, [np.asarray(h, dtype=float) for h in holes])
+        return polygon if polygon.is_valid else shapely.make_valid(polygon)
     return MultiPoint(points).convex_hull
 
 

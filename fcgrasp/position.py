@@ -40,7 +40,7 @@ from fcgrasp import convex, planar
 from fcgrasp.frames import FaceMap, PlaneFrame, project_face, project_pieces, thumb_plane
 from fcgrasp.nesting import nested_stage
 from fcgrasp.polyhedron import Face
-from fcgrasp.tolerances import Tolerances
+from fcgrasp.tolerances import TIE, Tolerances
 
 Y_AXIS = (0.0, 1.0)
 """Π_s's y axis: the direction across e_A1A2 along which the bands of §3.2 run."""
@@ -74,10 +74,14 @@ class PositionResult:
 
 
 def unit(vector: np.ndarray) -> np.ndarray | None:
-    """The unit vector along ``vector``, or None for a (near) zero vector."""
+    """The unit vector along ``vector``, or None for a (near) zero vector.
+
+    The vectors are differences and projections of unit normals, whose float32 noise
+    is about 1e-6: one shorter than :data:`~fcgrasp.tolerances.TIE` has no direction.
+    """
     vector = np.asarray(vector, dtype=float)
     norm = math.sqrt(vector @ vector)
-    return None if norm < 1e-9 else vector / norm
+    return None if norm < TIE else vector / norm
 
 
 def project_on_plane(vector: np.ndarray, normal: np.ndarray) -> np.ndarray:
@@ -108,7 +112,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     maps_l = [FaceMap.of(face, frame_l) for face in faces]
 
     # Step 1.1: T^s_123, the common band along n_b^s.
-    t_s = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.length)
+    t_s = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.tie)
     if t_s is None:
         return verdict("3.2 non-parallel step 1.1: T^s_123 empty")
     # Step 1.2: A_is, the faces' parts whose projection lies in T^s.
@@ -140,7 +144,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     # Steps 4-5: F^s_ig, the common band of the A_ig projected on Π_s.
     f_ig = planar.common_interval(
         [_extent(part, map_s, Y_AXIS) for part, map_s in zip(a_ig, maps_s, strict=True)],
-        tol.length,
+        tol.tie,
     )
     if f_ig is None:
         return verdict("3.2 non-parallel step 5: F^s_ig empty")
@@ -170,7 +174,7 @@ def _band_pieces(pieces, face_map: FaceMap, axis, interval) -> list[convex.Polyg
     """The parts of a face's pieces whose projection q satisfies lo <= q · axis <= hi."""
     (gx, gy), base = face_map.linear(axis)
     lo, hi = interval[0] - base, interval[1] - base
-    if gx * gx + gy * gy <= 1e-24:
+    if gx * gx + gy * gy <= TIE * TIE:
         return list(pieces) if lo <= 0 <= hi else []
     return [c for piece in pieces if (c := convex.clip_band(piece, (gx, gy), lo, hi))]
 
@@ -238,21 +242,21 @@ def _refined_band(a_ig, f_ig, maps_s, maps_l, n_l, center_l, tol: Tolerances):
     c_l = convex.centroid(t_l_ig)
     intervals = []
     for part, map_s, map_l, direction in zip(parts, maps_s, maps_l, n_l, strict=True):
-        heights = _line_heights(part, map_l, c_l, direction, map_s)
+        heights = _line_heights(part, map_l, c_l, direction, map_s, tol)
         if heights is None:
             return None
         intervals.append(heights)
-    return planar.common_interval(intervals, tol.length)
+    return planar.common_interval(intervals, tol.tie)
 
 
-def _line_heights(pieces, map_l: FaceMap, point, direction, map_s: FaceMap):
+def _line_heights(pieces, map_l: FaceMap, point, direction, map_s: FaceMap, tol: Tolerances):
     """The y extent on Π_s of the face points whose Π_l image lies on a line; None if none."""
     normal = planar.perpendicular(direction)
     g, base = map_l.linear(normal)
     value = float(normal @ np.asarray(point)) - base
     norm2 = g[0] * g[0] + g[1] * g[1]
-    if norm2 <= 1e-24:
-        return _extent(pieces, map_s, Y_AXIS) if abs(value) <= 1e-12 else None
+    if norm2 <= TIE * TIE:
+        return _extent(pieces, map_s, Y_AXIS) if abs(value) <= tol.tie else None
     foot = (g[0] * value / norm2, g[1] * value / norm2)
     along = (-g[1] / np.sqrt(norm2), g[0] / np.sqrt(norm2))
     ends = []
@@ -281,7 +285,7 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     if sum(convex.area(piece) for piece in a13) <= tol.area:
         return verdict("3.2 simple step 1: A^s_13 empty")
     f_band = planar.common_interval(
-        [convex.extent(a13, Y_AXIS), convex.extent(pieces_s[1], Y_AXIS)], tol.length
+        [convex.extent(a13, Y_AXIS), convex.extent(pieces_s[1], Y_AXIS)], tol.tie
     )
     if f_band is None:
         return verdict("3.2 simple step 2: F^s_123 empty")

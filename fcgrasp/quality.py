@@ -102,13 +102,13 @@ def measure(
         area_u_ob_s=polyhedron.silhouette_area(result.frame_s.normal),
         area_u_ob_p=polyhedron.silhouette_area(plane.frame.normal),
         area_ov_s=_overlap_area(result.pieces_s[0], result.pieces_s[1], f_s),
-        c_ua_in_p=convex.contains(plane.p_region, plane.c_ua, tol.length),
+        c_ua_in_p=convex.contains(plane.p_region, plane.c_ua, tol.tie),
     )
 
 
 def _centre_distances(region, centre, com, tol: Tolerances):
     """(d1, d2): c_m to the centroid, and the centroid to the boundary towards c_m."""
-    if not convex.contains(region, com, tol.length):
+    if not convex.contains(region, com, tol.tie):
         return None, None
     d1 = float(np.linalg.norm(com - centre))
     d2 = convex.exit_distance(region, centre, com) if d1 > 0 else d1

@@ -18,10 +18,12 @@ from fcgrasp import double_parallel, orientation, position
 from fcgrasp.errors import FcgraspWarning, InputError
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
-from fcgrasp.tolerances import Tolerances
+from fcgrasp.tolerances import TIE, Tolerances
 
-HALF_SPACE_TOLERANCE = 1e-7
-"""A face is in front of a plane when a vertex is this far inside (relative to size)."""
+HALF_SPACE_TOLERANCE = TIE
+"""A face is in front of a plane when a vertex is this far inside (relative to size): a
+neighbour sharing an edge with A3 has vertices on its plane, which float32 coordinates
+put up to about 5e-7 of the size off it."""
 
 LONG_PLAN_SETS = 10_000
 """More §3.1 survivors than this take seconds to minutes: warn before §3.2 starts."""
@@ -57,7 +59,11 @@ class FaceSet:
 
 
 def object_size(polyhedron: Polyhedron) -> float:
-    """The largest extent of the bounding box (metres): the scale of every tolerance."""
+    """The largest extent of the bounding box (metres): the scale of every tolerance.
+
+    It changes when the object turns (by up to √3), and so do the tolerances; a decision
+    moves with them only for a quantity within a factor √3 of a tolerance, i.e. noise.
+    """
     return float(np.ptp(polyhedron.vertices, axis=0).max())
 
 

@@ -23,10 +23,11 @@ as for an exact tie."""
 class Tolerances:
     """Lengths and areas below which a region counts as empty, and the clipping radius.
 
-    All relative to the object's size (its largest bounding-box extent, metres):
-    1e-7 of it for lengths, 1e-10 of its square for areas, 20 times it for the
-    square that stands in for the paper's infinite strips and lines, and
-    :data:`TIE` of it for ties.
+    All relative to the object's size (metres, :func:`fcgrasp.selection.object_size`):
+    1e-7 of it for lengths and 1e-10 of its square for areas that only place a
+    construction, 20 times it for the square that stands in for the paper's infinite
+    strips and lines, :data:`TIE` of it for the lengths and TIE of its square for
+    the areas that decide (a band, a region, a containment: empty or not).
     """
 
     length: float
@@ -35,7 +36,16 @@ class Tolerances:
     tie: float
     """Lengths closer than this are tied where float noise must not decide (:data:`TIE` of
     the size)."""
+    sliver: float
+    """Regions of less area are empty where float noise must not decide: a strip
+    ``tie`` wide along a side as long as the object (TIE of the size squared)."""
 
     @classmethod
     def for_size(cls, size: float) -> Tolerances:
-        return cls(length=1e-7 * size, area=1e-10 * size * size, radius=20.0 * size, tie=TIE * size)
+        return cls(
+            length=1e-7 * size,
+            area=1e-10 * size * size,
+            radius=20.0 * size,
+            tie=TIE * size,
+            sliver=TIE * size * size,
+        )
