@@ -26,8 +26,8 @@ class Tolerances:
     All relative to the object's size (metres, :func:`fcgrasp.selection.object_size`):
     1e-7 of it for lengths and 1e-10 of its square for areas that only place a
     construction, 20 times it for the square that stands in for the paper's infinite
-    strips and lines, :data:`TIE` of it for the lengths and TIE of its square for
-    the areas that decide (a band, a region, a containment: empty or not).
+    strips and lines, and :data:`TIE` of it for the lengths that decide where float
+    noise must not (a band's width, a point on a border, a containment's sliver).
     """
 
     length: float
@@ -36,9 +36,6 @@ class Tolerances:
     tie: float
     """Lengths closer than this are tied where float noise must not decide (:data:`TIE` of
     the size)."""
-    sliver: float
-    """Regions of less area are empty where float noise must not decide: a strip
-    ``tie`` wide along a side as long as the object (TIE of the size squared)."""
 
     @classmethod
     def for_size(cls, size: float) -> Tolerances:
@@ -47,5 +44,4 @@ class Tolerances:
             area=1e-10 * size * size,
             radius=20.0 * size,
             tie=TIE * size,
-            sliver=TIE * size * size,
         )
