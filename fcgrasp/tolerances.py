@@ -23,10 +23,11 @@ as for an exact tie."""
 class Tolerances:
     """Lengths and areas below which a region counts as empty, and the clipping radius.
 
-    All relative to the object's size (its largest bounding-box extent, metres):
-    1e-7 of it for lengths, 1e-10 of its square for areas, 20 times it for the
-    square that stands in for the paper's infinite strips and lines, and
-    :data:`TIE` of it for ties.
+    All relative to the object's size (metres, :func:`fcgrasp.selection.object_size`):
+    1e-7 of it for lengths and 1e-10 of its square for areas that only place a
+    construction, 20 times it for the square that stands in for the paper's infinite
+    strips and lines, and :data:`TIE` of it for the lengths that decide where float
+    noise must not (a band's width, a point on a border, a containment's sliver).
     """
 
     length: float
@@ -38,4 +39,9 @@ class Tolerances:
 
     @classmethod
     def for_size(cls, size: float) -> Tolerances:
-        return cls(length=1e-7 * size, area=1e-10 * size * size, radius=20.0 * size, tie=TIE * size)
+        return cls(
+            length=1e-7 * size,
+            area=1e-10 * size * size,
+            radius=20.0 * size,
+            tie=TIE * size,
+        )
