@@ -72,7 +72,7 @@ def _convex_face(face: Face, lowest: float | None, security_distance: float, siz
             return "low", None
     if not convex.inset(piece, security_distance):
         return "narrow", None
-    if convex.area(piece) < face.area * (1 - 1e-9):
+    if lowest is not None and convex.area(piece) < face.area * (1 - 1e-9):
         return None, dataclasses.replace(face, vertices=face.to_3d(piece), area=convex.area(piece))
     return None, None
 
