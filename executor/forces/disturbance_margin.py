@@ -127,6 +127,27 @@ def warn_unresisted(loads: list[dict], scenario: str) -> None:
         )
 
 
+class MarginWarning(FcgraspWarning):
+    """Forces that keep less friction margin than asked: the grasp holds only if friction
+    is as large as modelled, and any disturbance or error in the forces makes it slip."""
+
+
+def warn_no_margin(solution, scenario: str) -> None:
+    """A :class:`MarginWarning` when the force QP met its friction margin only at 0
+    (``margin_used`` below ``margin_target``, docs/forces.md): before the simulation,
+    which may then drop the object."""
+    used, target = solution.margin_used, solution.margin_target
+    if used is None or used >= target:
+        return
+    warnings.warn(
+        f"scenario {scenario!r}: no fingertip forces within f_max keep the friction margin "
+        f"{target:g} of mu = {solution.problem.mu:g}; the planned forces keep {used:g}, on "
+        "the edge of slipping: the object may slip in the hand",
+        MarginWarning,
+        stacklevel=2,
+    )
+
+
 def _shown(value: float | None) -> str:
     """A load as result.json writes it: null for None (a capacity of 0), else 3 digits."""
     return "null" if value is None else f"{value:.3g}"

@@ -210,7 +210,11 @@ def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = N
 
 
 def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutcome:
-    from executor.forces.disturbance_margin import disturbance_loads, warn_unresisted
+    from executor.forces.disturbance_margin import (
+        disturbance_loads,
+        warn_no_margin,
+        warn_unresisted,
+    )
     from executor.forces.problem import ForceProblem
     from executor.hand.model import default_hand, load_hand
     from executor.plans.reader import from_planner
@@ -334,7 +338,8 @@ def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutc
         )
     result["torques"] = choice.torques.as_dict()
 
-    warn_unresisted(loads, scenario.name)  # before the run that may then drop the object
+    warn_no_margin(solution, scenario.name)  # before the run that may then drop the object
+    warn_unresisted(loads, scenario.name)
     t = time.perf_counter()
     to_execute = GraspToExecute(
         polyhedron.mesh, properties, scenario.mu, pose, chosen.q,

@@ -35,6 +35,7 @@ from executor.hand.collision import Scene
 from executor.hand.model import Hand
 from executor.native_output import redirected_output
 from executor.reaching.approach import Approach, retract
+from executor.sim.gains import finger_gains
 from executor.sim.hand_body import HandBody, load_hand_body
 from executor.sim.log import StepLog, render_picture, start_state_logs, stop_state_logs
 from executor.sim.object_body import (
@@ -107,9 +108,9 @@ class _Run:
         self.tau_ff = hand_torques(hand, grasp.q, forces_world, points_world).torques
         self.limits = np.array([hand.effort_limits()[n] for n in hand.joint_names])
         self.data = hand.model.createData()
-        inertia = np.diag(pin.crba(hand.model, self.data, grasp.q))[6:]
-        self.kp = inertia * settings.bandwidth**2
-        self.kd = inertia * 2.0 * settings.damping_ratio * settings.bandwidth
+        self.kp, self.kd = finger_gains(
+            hand, grasp.q, grasp.forces, settings.bandwidth, settings.damping_ratio
+        )
         self.q_fingers = grasp.q[7:].copy()
         self.step_count, self.time = 0, 0.0
         self.log = StepLog(None if out_dir is None else Path(out_dir) / "log.jsonl",
@@ -168,7 +169,7 @@ class _Run:
         positions, velocities = self.hand_body.state()
         q_pin = self.hand_body.pinocchio_q(positions)
         tau = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
-        tau += scale * self.tau_ff + self.kp * (self.q_fingers - positions) - self.kd * velocities
+        tau += scale * self.tau_ff + self.kp @ (self.q_fingers - positions) - self.kd @ velocities
         tau = np.clip(tau, -self.limits, self.limits)
         self.last_torques = tau
         self.p.setJointMotorControlArray(
