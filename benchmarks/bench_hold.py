@@ -52,11 +52,33 @@ def distinct(scenarios: list) -> list:
     return out
 
 
-def run_one(scenario, mass: float, out: Path, cache: Path) -> dict:
-    """One run of ``scenario`` at ``mass`` without disturbances: the row's fields."""
-    from executor.scenario.run import run_scenario
+DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
+              "+z": (0, 0, 1), "-z": (0, 0, -1)}  # fmt: skip
+"""The six pushes of the disturbance sweep: half the weight, 0.5 s from 0.2 s of a 1 s hold."""
 
-    settings = dataclasses.replace(scenario.settings, disturbances=())
+
+def scenario_mass(scenario) -> float:
+    """The mass a run of ``scenario`` takes (its own, the URDF's, or wood)."""
+    from executor.scenario.object_mass import run_mass
+    from fcgrasp.loading import load_polyhedron
+    from fcgrasp.urdf import read_urdf
+
+    urdf = None if scenario.object_urdf is None else read_urdf(scenario.object_urdf)
+    return run_mass(scenario, load_polyhedron(scenario.mesh, scale=scenario.scale), urdf)[0]
+
+
+def run_one(scenario, mass: float, out: Path, cache: Path, push=None) -> dict:
+    """One run of ``scenario`` at ``mass`` with ``push`` (a force, N) or no disturbance."""
+    from executor.scenario.run import run_scenario
+    from executor.sim.types import Disturbance
+
+    if push is None:
+        settings = dataclasses.replace(scenario.settings, disturbances=())
+    else:
+        settings = dataclasses.replace(
+            scenario.settings, hold_time=1.0,
+            disturbances=(Disturbance(force=tuple(push), start=0.2, duration=0.5),),
+        )  # fmt: skip
     scenario = dataclasses.replace(scenario, mass=mass, settings=settings)
     started = time.process_time()
     with warnings.catch_warnings(record=True) as caught:
@@ -79,20 +101,26 @@ def run_one(scenario, mass: float, out: Path, cache: Path) -> dict:
     }
 
 
-def verdict_of(row: dict) -> str:
-    """held / dropped / stopped (a stage said no before the simulation), and BAD when the
-    row breaks the rule: simulated, QP margin kept, not held; or dropped with no warning."""
+def verdict_of(row: dict, pushed: bool = False) -> str:
+    """held / not held / stopped (a stage said no before the simulation), and BAD when the
+    row breaks the rule: not held without a warning, or (no push) with the QP's margin kept."""
     if row["stage"] != "simulate":
         return "stopped"
     if row["held"]:
         return "held"
-    bad = (row["margin"] is not None and row["margin"] > 0) or not row["warned"]
-    return "dropped BAD" if bad else "dropped"
+    kept = not pushed and row["margin"] is not None and row["margin"] > 0
+    bad = kept or not row["warned"]
+    return "not held BAD" if bad else "not held"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--masses", type=float, nargs="+", default=list(MASSES))
+    parser.add_argument(
+        "--pushes",
+        action="store_true",
+        help="the 6-direction half-weight disturbance sweep instead",
+    )
     parser.add_argument("scenarios", nargs="*", type=Path)
     args = parser.parse_args()
     from executor.scenario.file import load_scenario
@@ -102,23 +130,30 @@ def main() -> None:
         paths = args.scenarios or [*sorted((ROOT / "scenarios").glob("*.toml"))]
         paths.append(tetrahedron_scenario(tmp))
         scenarios = distinct([load_scenario(p) for p in paths])
-        print(f"{'object':<22} {'kg':>5} {'margin':>6} {'f_n N':>6} {'warn':>4} "
+        print(f"{'object':<22} {'kg':>5} {'push':>4} {'margin':>6} {'f_n N':>6} {'warn':>4} "
               f"{'cpu s':>5}  verdict      reason")  # fmt: skip
         rows = []
         for scenario in scenarios:
-            for mass in args.masses:
-                row = run_one(scenario, mass, tmp / "run", tmp / "cache")
+            if args.pushes:
+                mass = scenario_mass(scenario)
+                runs = [(mass, name, 0.5 * mass * 9.81 * np.array(d))
+                        for name, d in DIRECTIONS.items()]  # fmt: skip
+            else:
+                runs = [(mass, "-", None) for mass in args.masses]
+            for mass, name, push in runs:
+                row = run_one(scenario, mass, tmp / "run", tmp / "cache", push)
                 rows.append(row)
                 margin = "-" if row["margin"] is None else f"{row['margin']:g}"
                 f_n = "-" if row["f_n"] is None else f"{row['f_n']:.1f}"
+                shown = verdict_of(row, args.pushes)
                 print(
-                    f"{row['object']:<22} {mass:>5g} {margin:>6} {f_n:>6} "
-                    f"{len(row['warned']):>4} {row['cpu']:>5.1f}  {verdict_of(row):<12} "
+                    f"{row['object']:<22} {mass:>5.3g} {name:>4} {margin:>6} {f_n:>6} "
+                    f"{len(row['warned']):>4} {row['cpu']:>5.1f}  {shown:<12} "
                     f"{row['reason'][:90]}",
                     flush=True,
                 )
         simulated = [r for r in rows if r["stage"] == "simulate"]
-        bad = [r for r in rows if verdict_of(r).endswith("BAD")]
+        bad = [r for r in rows if verdict_of(r, args.pushes).endswith("BAD")]
         print(
             f"\n{len(rows)} runs: {len(simulated)} simulated, "
             f"{sum(r['held'] for r in simulated)} held, {len(bad)} break the rule (BAD)"

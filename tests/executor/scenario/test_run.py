@@ -338,3 +338,59 @@ def test_the_summary_gives_the_rise_from_the_resting_pose_not_the_frames_height(
         "floating: held (grasp 0, object moved 0.11 mm in the hand during hold, "
         "100 mm above where it rested at the end; run 3.00 s)"
     )
+
+
+def _issue19_tetrahedron(tmp_path: Path, mass: float, hold_time: float) -> Path:
+    """Issue 19's regular tetrahedron (edge 14 cm, on a face), μ 0.5, f_max 20 N."""
+    vertices = 0.05 * np.array([(1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1)], dtype=float)
+    trimesh.convex.convex_hull(vertices).export(tmp_path / "regular.stl")
+    path = tmp_path / "regular.toml"
+    path.write_text(
+        f'[object]\nmesh = "regular.stl"\nmu = 0.5\nmass = {mass}\n[hand]\nf_max = 20.0\n'
+        f"[execution]\nhold_time = {hold_time}\n"
+    )
+    return path
+
+
+def test_the_regular_tetrahedron_squeezed_near_f_max_stays_still_in_the_hand(tmp_path):
+    # Issue 19: at 0.1 kg the QP keeps its margin with 18.1 N a finger; with fingertips of
+    # 116 N/m across the finger the object turned in the hand about the palm normal from the
+    # lift on (x2.7 every 0.2 s: 8 mm and 9.7 deg 0.5 s into the hold) and fell at 0.8 s.
+    path = _issue19_tetrahedron(tmp_path, 0.1, 0.7)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    result = json.loads((tmp_path / "out" / "result.json").read_text())
+    forces = json.loads((tmp_path / "out" / "forces.json").read_text())
+    assert forces["margin_used"] == 0.2
+    assert min(f["planned_normal"] for f in result["fingers"]) > 17.0  # near f_max
+    hold = result["phases"]["hold"]
+    assert hold["max_relative_to_hand"] < 1e-3 and hold["max_relative_to_hand_deg"] < 1.0
+
+
+def test_forces_without_the_friction_margin_are_warned_of_before_the_simulation(
+    tmp_path, monkeypatch
+):
+    # At 0.15 kg the tetrahedron's margin 0.2 needs more than f_max: the QP keeps margin 0.
+    import warnings
+
+    import executor.sim.run_loop
+    from executor.forces.disturbance_margin import MarginWarning
+    from executor.scenario.file import load_scenario
+    from executor.scenario.run import run_scenario
+
+    class Simulated(Exception):
+        """The simulation was reached."""
+
+    def simulate(*args, **kwargs):
+        raise Simulated([str(w.message) for w in caught if w.category is MarginWarning])
+
+    monkeypatch.setattr(executor.sim.run_loop, "simulate", simulate)
+    path = _issue19_tetrahedron(tmp_path, 0.15, 0.5)
+    with warnings.catch_warnings(record=True) as caught, pytest.raises(Simulated) as reached:
+        warnings.simplefilter("always")
+        run_scenario(load_scenario(path), tmp_path / "out")
+    (before,) = reached.value.args
+    assert before == [
+        "scenario 'regular': no fingertip forces within f_max keep the friction margin 0.2 of "
+        "mu = 0.5; the planned forces keep 0, on the edge of slipping: the object may slip in "
+        "the hand"
+    ]
