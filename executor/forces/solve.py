@@ -228,7 +228,7 @@ def _solve(
             attempts.append((margin, name, status))
             if z is not None and _within(reduced.inequalities @ z, lower, upper):
                 forces = particular + reduced.null @ z
-                return _positive(problem, reduced, forces, attempts, elapsed)
+                return positive(problem, reduced.matrices, forces, attempts, elapsed)
             if reduced.null.shape[1] == 0:
                 break  # no solver involved: another one would not change the answer
     solver, status = attempts[-1][1:]
@@ -266,9 +266,10 @@ def _qpsolvers_solve(solver: str, reduced: ReducedQP, lower, upper):
     return (np.asarray(solution.x) if found else None), ("solved" if found else "not found")
 
 
-def _positive(problem, reduced, forces, attempts, elapsed) -> ForceSolution:
+def positive(problem, matrices, forces, attempts, elapsed) -> ForceSolution:
+    """The solution of ``problem`` with ``forces`` (its constraint ``matrices``)."""
     forces = forces.reshape(-1, 3)
-    frames = reduced.matrices.frames
+    frames = matrices.frames
     f_normal, f_tangential, margins = friction_margins(forces, frames, problem.mu)
     fingers = tuple(
         FingerForce(
@@ -287,7 +288,7 @@ def _positive(problem, reduced, forces, attempts, elapsed) -> ForceSolution:
         )
         for i in range(problem.count)
     )
-    residual = float(np.linalg.norm(reduced.matrices.grasp @ forces.ravel() + problem.load()))
+    residual = float(np.linalg.norm(matrices.grasp @ forces.ravel() + problem.load()))
     margin, solver, status = attempts[-1]
     return ForceSolution(
         "optimal", None, solver, status, fingers, residual, problem.margin, margin, elapsed,

@@ -65,13 +65,24 @@ def label(entry: dict) -> str:
 
 
 def choose(
-    hand, plan, pose_values, settings, make_problem, tip_radius: float, lowest: float
+    hand,
+    plan,
+    pose_values,
+    settings,
+    make_problem,
+    tip_radius: float,
+    lowest: float,
+    loads: np.ndarray | None = None,
 ) -> Choice:
     """The first candidate of ``plan`` (a reader Plan) that passes the four checks.
 
     ``make_problem(grasp)`` is the candidate's ForceProblem; ``tip_radius`` (m) the
     hand's fingertip radius; ``lowest`` the object's lowest world z at the run's pose.
-    """
+    ``loads`` ((J, 6), object frame): the expected loads the squeeze is chosen for
+    (:func:`executor.forces.expected_loads.squeeze_for_loads`) where the forces and the
+    torque limits allow; else the least squeeze.
+    """  # fmt: skip
+    from executor.forces.expected_loads import squeeze_for_loads
     from executor.forces.solve import solve_forces
     from executor.forces.torques import grasp_torques
     from executor.reaching.reach import candidates, scene_for
@@ -101,6 +112,13 @@ def choose(
             choice.tried.append(report)
             choice.skipped.append({**entry, "stage": "reach", "reason": report.reason})
             continue
+        loaded = None if loads is None else squeeze_for_loads(
+            problem, loads, solution.margin_used
+        )  # fmt: skip
+        if loaded is not None:
+            torques = grasp_torques(hand, report.q, loaded, pose)
+            if torques.within_limits:
+                solution = loaded
         torques = grasp_torques(hand, report.q, solution, pose)
         if not torques.within_limits:
             reason = f"infeasible: joint {torques.worst_joint} needs more than its effort limit"

@@ -202,6 +202,22 @@ def support_note(scenario: Scenario, run: tuple[int, ...], standing: tuple[int, 
     )
 
 
+def expected_loads(scenario: Scenario, mass: float, pose: np.ndarray) -> np.ndarray:
+    """The loads the squeeze is chosen for, (J, 6) wrenches in the object frame: the
+    scenario's disturbances, else half the weight along ±x, ±y, ±z of the world
+    (:func:`executor.forces.expected_loads.default_loads`)."""
+    from executor.forces.expected_loads import default_loads
+
+    rotation = pose[:3, :3]
+    disturbances = scenario.settings.disturbances
+    if not disturbances:
+        return default_loads(mass, rotation)
+    return np.array(
+        [[*(np.asarray(d.force) @ rotation), *(np.asarray(d.torque) @ rotation)]
+         for d in disturbances]
+    )  # fmt: skip
+
+
 def run_scenario(scenario: Scenario, out: str | Path, cache_dir: Path | None = None) -> RunOutcome:
     """Run a scenario and write every file into ``out`` (created if needed); an InputError
     names the scenario file."""
@@ -298,7 +314,7 @@ def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutc
     lowest = float(np.min(polyhedron.vertices @ pose[2, :3] + pose[2, 3]))
     choice = choose(
         hand, from_planner(planned, scenario.scale), _pose_values(pose), scenario.settings,
-        problem_for, hand.tip_radius, lowest,
+        problem_for, hand.tip_radius, lowest, expected_loads(scenario, mass, pose),
     )  # fmt: skip
     chosen, grasp, approach = choice.report, choice.grasp, choice.approach
     solution = choice.solution

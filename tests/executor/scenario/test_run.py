@@ -186,7 +186,8 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     assert "it fell: it ended on the table" in result["reason"]
     assert result["stage"] == "simulate" and not result["held"]
     (push,) = result["disturbances"]
-    assert push["load_squeeze"] > 5  # 5 times what the planned squeeze resists
+    assert push["load_squeeze"] > 50  # 54 times what the planned squeeze resists
+    assert push["load_limit"] > 1  # and more than any squeeze within f_max would
     assert push["max_relative_to_hand"] > 0.01
     assert result["phases"]["lift"]["relative_to_hand"] < 0.002  # held until the push
 
@@ -195,8 +196,8 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     ("scenario", "warned"),
     [
         ("box.toml", []),  # both disturbances at half the squeeze capacity
-        ("push_too_hard.toml", ["execution.disturbances[0] (force [0, 0, -2.5] N, torque [0, 0, "
-                                "0] N m) is 5.39 times what the planned squeeze resists"]),
+        ("push_too_hard.toml", ["execution.disturbances[0] (force [0, 0, -25] N, torque [0, 0, "
+                                "0] N m) is 53.9 times what the planned squeeze resists"]),
     ],
 )  # fmt: skip
 def test_a_disturbance_the_squeeze_cannot_resist_is_warned_of_before_the_simulation(
@@ -394,3 +395,14 @@ def test_forces_without_the_friction_margin_are_warned_of_before_the_simulation(
         "mu = 0.5; the planned forces keep 0, on the edge of slipping: the object may slip in "
         "the hand"
     ]
+
+
+def test_the_squeeze_is_chosen_for_the_scenarios_push_where_f_max_allows(tmp_path):
+    # Pushed down with 1.5 times its weight the box was dropped: the least squeeze resisted
+    # 0.46 N of it (load_squeeze 5.39). Chosen for the push it resists it with room.
+    push = "disturbances = [{force = [0, 0, -2.5], start = 0.05, duration = 0.2}]\n"
+    path = _short(tmp_path, "box.obj", extra="mu = 0.5\n", execution=push)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    result = json.loads((tmp_path / "out" / "result.json").read_text())
+    (load,) = result["disturbances"]
+    assert load["load_squeeze"] < 1.0 and load["max_relative_to_hand"] < 2e-3
