@@ -8,7 +8,12 @@ kept, the largest planned normal force, the warnings given before the simulation
 verdict, and whether the row breaks the rule of issue 19: a grasp whose QP kept its
 margin holds, and a run that drops warned first ("BAD" otherwise).
 
+``--pushes`` runs each object at its scenario mass instead, once per push of half its
+weight along ±x, ±y, ±z (0.5 s from 0.2 s of a 1 s hold), the push the run's one
+disturbance; a row is BAD when it is not held and was not warned of.
+
     python benchmarks/bench_hold.py --masses 0.02 0.05 0.08 0.1 0.15 0.2 0.25 0.3
+    python benchmarks/bench_hold.py --pushes
 """
 
 from __future__ import annotations
