@@ -186,7 +186,8 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     assert "it fell: it ended on the table" in result["reason"]
     assert result["stage"] == "simulate" and not result["held"]
     (push,) = result["disturbances"]
-    assert push["load_squeeze"] > 5  # 5 times what the planned squeeze resists
+    assert push["load_squeeze"] > 50  # 54 times what the planned squeeze resists
+    assert push["load_limit"] > 1  # and more than any squeeze within f_max would
     assert push["max_relative_to_hand"] > 0.01
     assert result["phases"]["lift"]["relative_to_hand"] < 0.002  # held until the push
 
@@ -195,8 +196,8 @@ def test_pushed_too_hard_the_box_is_dropped_with_the_reason(tmp_path, capsys):
     ("scenario", "warned"),
     [
         ("box.toml", []),  # both disturbances at half the squeeze capacity
-        ("push_too_hard.toml", ["execution.disturbances[0] (force [0, 0, -2.5] N, torque [0, 0, "
-                                "0] N m) is 5.39 times what the planned squeeze resists"]),
+        ("push_too_hard.toml", ["execution.disturbances[0] (force [0, 0, -25] N, torque [0, 0, "
+                                "0] N m) is 53.9 times what the planned squeeze resists"]),
     ],
 )  # fmt: skip
 def test_a_disturbance_the_squeeze_cannot_resist_is_warned_of_before_the_simulation(
@@ -338,3 +339,70 @@ def test_the_summary_gives_the_rise_from_the_resting_pose_not_the_frames_height(
         "floating: held (grasp 0, object moved 0.11 mm in the hand during hold, "
         "100 mm above where it rested at the end; run 3.00 s)"
     )
+
+
+def _issue19_tetrahedron(tmp_path: Path, mass: float, hold_time: float) -> Path:
+    """Issue 19's regular tetrahedron (edge 14 cm, on a face), μ 0.5, f_max 20 N."""
+    vertices = 0.05 * np.array([(1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1)], dtype=float)
+    trimesh.convex.convex_hull(vertices).export(tmp_path / "regular.stl")
+    path = tmp_path / "regular.toml"
+    path.write_text(
+        f'[object]\nmesh = "regular.stl"\nmu = 0.5\nmass = {mass}\n[hand]\nf_max = 20.0\n'
+        f"[execution]\nhold_time = {hold_time}\n"
+    )
+    return path
+
+
+def test_the_regular_tetrahedron_squeezed_near_f_max_stays_still_in_the_hand(tmp_path):
+    # Issue 19: at 0.1 kg the QP keeps its margin with 18.1 N a finger; with fingertips of
+    # 116 N/m across the finger the object turned in the hand about the palm normal from the
+    # lift on (x2.7 every 0.2 s: 8 mm and 9.7 deg 0.5 s into the hold) and fell at 0.8 s.
+    path = _issue19_tetrahedron(tmp_path, 0.1, 0.7)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    result = json.loads((tmp_path / "out" / "result.json").read_text())
+    forces = json.loads((tmp_path / "out" / "forces.json").read_text())
+    assert forces["margin_used"] == 0.2
+    assert min(f["planned_normal"] for f in result["fingers"]) > 17.0  # near f_max
+    hold = result["phases"]["hold"]
+    assert hold["max_relative_to_hand"] < 1e-3 and hold["max_relative_to_hand_deg"] < 1.0
+
+
+def test_forces_without_the_friction_margin_are_warned_of_before_the_simulation(
+    tmp_path, monkeypatch
+):
+    # At 0.15 kg the tetrahedron's margin 0.2 needs more than f_max: the QP keeps margin 0.
+    import warnings
+
+    import executor.sim.run_loop
+    from executor.forces.disturbance_margin import MarginWarning
+    from executor.scenario.file import load_scenario
+    from executor.scenario.run import run_scenario
+
+    class Simulated(Exception):
+        """The simulation was reached."""
+
+    def simulate(*args, **kwargs):
+        raise Simulated([str(w.message) for w in caught if w.category is MarginWarning])
+
+    monkeypatch.setattr(executor.sim.run_loop, "simulate", simulate)
+    path = _issue19_tetrahedron(tmp_path, 0.15, 0.5)
+    with warnings.catch_warnings(record=True) as caught, pytest.raises(Simulated) as reached:
+        warnings.simplefilter("always")
+        run_scenario(load_scenario(path), tmp_path / "out")
+    (before,) = reached.value.args
+    assert before == [
+        "scenario 'regular': no fingertip forces within f_max keep the friction margin 0.2 of "
+        "mu = 0.5; the planned forces keep 0, on the edge of slipping: the object may slip in "
+        "the hand"
+    ]
+
+
+def test_the_squeeze_is_chosen_for_the_scenarios_push_where_f_max_allows(tmp_path):
+    # Pushed down with 1.5 times its weight the box was dropped: the least squeeze resisted
+    # 0.46 N of it (load_squeeze 5.39). Chosen for the push it resists it with room.
+    push = "disturbances = [{force = [0, 0, -2.5], start = 0.05, duration = 0.2}]\n"
+    path = _short(tmp_path, "box.obj", extra="mu = 0.5\n", execution=push)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    result = json.loads((tmp_path / "out" / "result.json").read_text())
+    (load,) = result["disturbances"]
+    assert load["load_squeeze"] < 1.0 and load["max_relative_to_hand"] < 2e-3
