@@ -1,18 +1,21 @@
-"""The 9-face object of the paper's Section 5, reconstructed from its Table 1.
+"""The 9-face object of the paper's Section 5, fitted to its Tables 1, 2 and 3.
 
-The paper does not give the object's vertices: a prism on a heptagon of 32 cm²
-(face #8 the bottom, #9 the top, #1-#7 the sides), μ = 0.36. The outline below
-was found by ``scenarios/objects/design_paper_example.py`` (docs/paper_example.md):
-seven inward-normal angles that give every Table 1 row its type and thumb,
-then a boundary order and edge lengths (a non-convex outline: a convex one
-cannot remove all the triples Table 1 leaves out) for which the §3.1 rules
-(half-space, nested finger projections) keep exactly Table 1's sets, except
-one: {4,6,7} also passes §3.1 here (simple opposite-parallel, thumb #6), and
-is rejected by §3.2 for the same reason as {2,4,6}, {3,4,6}, {4,5,6}; and
-the top face #9 passes with the three opposite-parallel pairs (unavoidable
-for any prism, against the paper's word) and with #3, #7 (EXTRA_SETS). The
-known typo {1,3,5} (marked simple in Table 1, non-parallel in the text and
-by Table 1's own other rows) is read as non-parallel.
+The paper does not give the object's vertices: a prism on a heptagon whose
+section's convex hull is 32 cm² (U_ob^p of Table 2), face #8 the bottom, #9 the
+top, #1-#7 the sides, μ = 0.36. The outline below is convex (its area is then
+the hull's, 32 cm², as the paper's must be). It was found in two steps
+(docs/paper_example.md): the normal angles give every Table 1 row its type and
+thumb (``scenarios/objects/design_paper_example.py``), and the edge lengths,
+the angles and the height were fitted to Table 2's measures, computed by the
+project's own §3.3 code, with Table 3's first two sets ({1,3,5}, {1,4,6})
+ranked first (``scenarios/objects/fit_paper_example.py``).
+
+Every Table 1 row is reproduced. A convex outline cannot exclude all the
+triples that Table 1 leaves out (the search's evidence is in the docs): six of
+them pass §3.1 here (EXTRA_SETS), and so do four with the top face #9 (for
+any prism, against the paper's word). The known typo {1,3,5} (marked simple in
+Table 1, non-parallel in the text and by Table 1's own other rows) is read as
+non-parallel.
 
 Face ids are the paper's numbers minus one: the side faces #1-#7 are ids 0-6
 although they are not in that order around the heptagon (:data:`ORDER`).
@@ -29,27 +32,30 @@ from fcgrasp import shapes
 MU = 0.36
 """The friction coefficient of Section 5."""
 
-ORDER = (4, 5, 3, 2, 1, 6, 7)
+ORDER = (4, 3, 2, 6, 1, 7, 5)
 """Paper numbers of the side faces in counter-clockwise order around the outline."""
 
 _OUTLINE_CM = np.array(
     [
-        [-2.057, 3.903],
-        [-2.057, -0.478],
-        [-3.530, -0.994],
-        [-1.745, -2.807],
-        [1.907, -4.468],
-        [2.401, 2.963],
-        [2.500, 3.272],
+        [-2.825, 2.390],
+        [-2.825, -1.328],
+        [-1.042, -3.024],
+        [1.976, -4.094],
+        [2.153, -3.302],
+        [2.616, 2.986],
+        [0.021, 3.445],
     ]
 )
-"""The outline printed by the design script (cm, rounded to 0.01 mm)."""
+"""The outline printed by the fit script (cm, rounded to 0.01 mm), centred on its centroid."""
 
-OUTLINE = _OUTLINE_CM / 100 * np.sqrt(32.0 / Polygon(_OUTLINE_CM).area)
-"""Heptagon vertices (metres); vertex i starts the edge of paper face ORDER[i]. Area 32 cm²."""
+OUTLINE = _OUTLINE_CM / 100 * np.sqrt(32.0 / Polygon(_OUTLINE_CM).convex_hull.area)
+"""Heptagon vertices (metres); vertex i starts the edge of paper face ORDER[i]. Hull 32 cm²."""
 
-HEIGHT = 0.03
-"""Prism height (metres): Table 2's areas of U_ob^s fit 2.85 cm, raised to a hand's 3 cm."""
+HEIGHT = 0.0341
+"""Prism height (metres), fitted to Table 2 with the outline."""
+
+CENTER_OF_MASS = np.r_[np.asarray(Polygon(OUTLINE).centroid.coords[0]), HEIGHT / 2]
+"""The centre of mass (metres): the uniform solid's (a fitted one gained 2 of 108 numbers)."""
 
 NON_PARALLEL, DOUBLE, SIMPLE = (
     "non-parallel",
@@ -81,20 +87,28 @@ TABLE_1_TYPOS = {(1, 3, 5): NON_PARALLEL}
 """Rows whose printed type contradicts the paper: the type we expect instead."""
 
 EXTRA_SETS = {
-    (4, 6, 7): (SIMPLE, 6),
+    (2, 5, 6): (NON_PARALLEL, 5),
+    (2, 5, 7): (SIMPLE, 2),
+    (2, 6, 7): (SIMPLE, 2),
+    (3, 4, 7): (NON_PARALLEL, 7),
+    (3, 5, 7): (NON_PARALLEL, 3),
+    (4, 6, 7): (SIMPLE, 4),
     (1, 4, 9): (SIMPLE, 1),
-    (2, 7, 9): (SIMPLE, 7),
-    (4, 6, 9): (SIMPLE, 4),
+    (2, 5, 9): (NON_PARALLEL, 2),
+    (2, 7, 9): (SIMPLE, 2),
     (3, 7, 9): (NON_PARALLEL, 7),
+    (4, 6, 9): (SIMPLE, 4),
 }
 """Sets our object passes through §3.1 that Table 1 does not list.
 
-{4,6,7}: §3.2 rejects it (#4 and #6 do not overlap along #6). The sets with
-the top face #9: the paper says #9 passes with no two faces, but with a
-vertical n9 and an opposite-parallel pair the tip plane passes within
-sin α of the origin for any prism (φ < α), so {1,4,9}, {2,7,9}, {4,6,9} are
-unavoidable; {3,7,9} comes from #3 and #7 being 142° apart (under ~138° would
-remove it; the search did not find such an outline keeping Table 1).
+Side faces: {2,5,7}, {2,6,7}, {4,6,7} hold an opposite-parallel pair that Table 1
+itself requires, so they pass on angles for any outline; with {2,5,6}, only nesting
+could remove them on a convex outline, and no convex outline nests them all while
+keeping Table 1's rows (docs/paper_example.md). {3,4,7} and {3,5,7} span with
+friction. §3.2 rejects {3,4,7}, {3,5,7} and {4,6,7}; {2,5,6}, {2,5,7} and {2,6,7}
+are accepted and rank last (Q = 0). The sets with the top face #9: the paper says
+#9 passes with no two faces, but with a vertical n9 and an opposite-parallel pair
+the tip plane passes within sin α of the origin for any prism (φ < α).
 """
 
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from fcgrasp import convex
 from fcgrasp.frames import frame_from_x
 from fcgrasp.loading import polyhedron_from_arrays
-from fcgrasp.paper_example import paper_example_mesh
+from fcgrasp.shapes import prism
 
 
 def _cube(size: float):
@@ -53,7 +53,8 @@ def test_silhouette_is_the_hull_of_the_projected_vertices(seed, count, direction
 
 @given(direction=st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1))
 def test_a_concave_object_projects_as_its_hull(direction):
-    mesh = paper_example_mesh()
+    notched = [[0.0, 0.0], [0.08, 0.0], [0.08, 0.03], [0.03, 0.03], [0.03, 0.08], [0.0, 0.08]]
+    mesh = prism(np.array(notched), 0.04)  # an L: the shipped paper example is convex now
     polyhedron = polyhedron_from_arrays(mesh.vertices, mesh.faces)
     normal = np.asarray(direction) / np.linalg.norm(direction)
     expected = _hull_area_2d(polyhedron, normal)

@@ -218,7 +218,7 @@ def test_disturbance_steps_are_counted_from_the_hold(box_grasp):
 # -- the object's collision shape -------------------------------------------------------------
 
 
-@pytest.mark.parametrize(("mesh", "pieces"), [("l_extrusion.obj", 2), ("paper_example.obj", 3)])
+@pytest.mark.parametrize(("mesh", "pieces"), [("l_extrusion.obj", 2)])
 def test_concave_objects_are_cut_into_exact_convex_pieces(mesh, pieces):
     from executor.sim.object_body import _is_convex, convex_pieces
 
