@@ -64,6 +64,12 @@ TABLE_3_Q = {
 U_OB_P = 32.0
 """Table 2's area(U_ob^p), cm²: the convex hull of the object's section, not its area."""
 
+PREVIOUS_ANGLES_DEG = (176.1967, 65.5430, 44.5541, 0.0, 289.3056, 162.2351, 262.1165)
+"""Normal angles of #1-#7 of the previous (non-convex) reconstruction: the fit's start."""
+
+PREVIOUS_ORDER = (4, 5, 3, 2, 1, 6, 7)
+"""Its counter-clockwise order of the sides."""
+
 CONVEX_ORDER = (4, 3, 2, 6, 1, 7, 5)
 """The counter-clockwise order of the sides of a convex outline with Table 1's normals."""
 
@@ -173,7 +179,7 @@ def objective(candidate: Candidate) -> float:
     )
     ranking = [key for key in ranking if 9 not in key]
     total = 30.0 * wrong + 2.0 * extra + 5.0 * len(set(TABLE_2) - set(ranking))
-    total += 10.0 * len(set(ranking) - set(TABLE_2))  # accepted sets Table 2 does not list
+    total += 3.0 * len(set(ranking) - set(TABLE_2))  # accepted sets Table 2 does not list
     total += ranking_penalty(ranking, {key: q.total for key, q in quality.items()})
     for _, _, paper, ours, ok in comparison(table):
         if paper is None or ours is None or ours <= 0:
@@ -451,10 +457,10 @@ def main(argv: list[str] | None = None) -> int:
     candidate = shipped()
     if args.start == "stick":  # edges #1, #4, #6 (the opposite-parallel pairs) long, h 1.4 cm
         lengths = (9.17, 2.06, 2.16, 13.89, 0.66, 9.49, 1.72)
-        candidate = dataclasses.replace(candidate, lengths=lengths, height=1.4, com=(0, 0, 0))
+        candidate = Candidate(PREVIOUS_ANGLES_DEG, lengths, PREVIOUS_ORDER, 1.4, (0.0, 0.0, 0.0))
     if args.start == "triangle":  # convex: #1, #3, #5 a triangle, #4 cutting a corner
         lengths = (7.05, 1.92, 4.58, 4.85, 5.25, 0.81, 1.71)
-        candidate = Candidate(candidate.angles, lengths, CONVEX_ORDER, 2.5, (0.0, 0.0, 0.0))
+        candidate = Candidate(PREVIOUS_ANGLES_DEG, lengths, CONVEX_ORDER, 2.5, (0.0, 0.0, 0.0))
     if args.fit:
         if args.uniform:
             candidate = dataclasses.replace(candidate, com=(0.0, 0.0, 0.0))
