@@ -12,8 +12,8 @@ ranked first (``scenarios/objects/fit_paper_example.py``).
 
 Every Table 1 row is reproduced. A convex outline cannot exclude all the
 triples that Table 1 leaves out (the search's evidence is in the docs): six of
-them pass §3.1 here (EXTRA_SETS), and so do four with the top face #9 (for
-any prism, against the paper's word). The known typo {1,3,5} (marked simple in
+them pass §3.1 here (EXTRA_SETS), and so do five with the top face #9 (three
+of them for any prism, against the paper's word). The known typo {1,3,5} (marked simple in
 Table 1, non-parallel in the text and by Table 1's own other rows) is read as
 non-parallel.
 
