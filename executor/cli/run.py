@@ -12,6 +12,7 @@ solvers fail on a problem that has forces (an internal failure).
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 
@@ -29,11 +30,18 @@ def summary_line(name: str, outcome) -> str:
     """One line: held/dropped, the reason, the run's numbers."""
     result = outcome.result
     if outcome.held:
-        hold = result["phases"]["hold"]
+        from executor.sim.verdict import HELD_ANGLE, HELD_DISTANCE
+
+        phases = result["phases"]
+        hold = phases["hold"]
         rise = hold["object_xyz_end"][2] - result["object_pose"][2][3]  # from its resting pose
+        # The peak against the held limits, so that a grasp near them (8.3 of 10 deg) shows.
+        moved = max(phases[p]["max_relative_to_hand"] for p in ("lift", "hold"))
+        turned = max(phases[p]["max_relative_to_hand_deg"] for p in ("lift", "hold"))
         return (
-            f"{name}: held (grasp {result['grasp']['index']}, object moved "
-            f"{hold['relative_to_hand'] * 1e3:.2f} mm in the hand during hold, "
+            f"{name}: held (grasp {result['grasp']['index']}, object moved up to "
+            f"{moved * 1e3:.2f} mm and {turned:.1f} deg in the hand during lift and hold, "
+            f"limits {HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg; "
             f"{rise * 1e3:.0f} mm above where it rested at the end; run "
             f"{result['timing']['total']:.2f} s)"
         )

@@ -331,13 +331,18 @@ def test_the_summary_gives_the_rise_from_the_resting_pose_not_the_frames_height(
     from executor.scenario.run import RunOutcome
 
     pose = [[1, 0, 0, 0.5], [0, 1, 0, 0.3], [0, 0, 1, 0.214], [0, 0, 0, 1]]
-    hold = {"relative_to_hand": 0.00011, "object_xyz_end": [0.5, 0.3, 0.314]}
-    result = {"grasp": {"index": 0}, "phases": {"hold": hold}, "object_pose": pose}
+    hold = {"object_xyz_end": [0.5, 0.3, 0.314]}
+    hold.update(max_relative_to_hand=0.00011, max_relative_to_hand_deg=8.34)
+    lift = {"max_relative_to_hand": 0.0002, "max_relative_to_hand_deg": 1.0}
+    phases = {"lift": lift, "hold": hold}
+    result = {"grasp": {"index": 0}, "phases": phases, "object_pose": pose}
     result["timing"] = {"total": 3.0}
     line = summary_line("floating", RunOutcome(0, True, None, result))
+    # The peaks over lift and hold against the limits: a turn of 8.3 of 10 deg shows.
     assert line == (
-        "floating: held (grasp 0, object moved 0.11 mm in the hand during hold, "
-        "100 mm above where it rested at the end; run 3.00 s)"
+        "floating: held (grasp 0, object moved up to 0.20 mm and 8.3 deg in the hand during "
+        "lift and hold, limits 10 mm, 10 deg; 100 mm above where it rested at the end; run "
+        "3.00 s)"
     )
 
 
