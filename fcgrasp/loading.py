@@ -228,7 +228,7 @@ def polyhedron_from_arrays(
     faces = tuple(
         _without_degenerate_holes(f) for f in build_patch_faces(mesh, labels, patch_labels)
     )
-    _warn_bent_faces(faces, patch_labels, mesh, source, size, angle_tolerance)
+    _warn_bent_faces(faces, labels, patch_labels, mesh, source, size, angle_tolerance)
     vertices = np.array(mesh.vertices)
     return Polyhedron(
         source=source,
@@ -278,26 +278,32 @@ def _rows_of_three(values, source: str, what: str, integral: bool = False) -> np
     return (array.astype(np.int64) if integral else array).reshape(-1, 3)
 
 
-def _warn_bent_faces(faces, labels, mesh, source: str, size: float, angle_tolerance) -> None:
+def _warn_bent_faces(
+    faces, exact_labels, labels, mesh, source: str, size: float, angle_tolerance
+) -> None:
     """Warn of faces that the angle tolerance merged but that are far from flat.
 
-    The planner takes every face as the plane of its mean normal, so a
-    contact on a bent face may lie as far from the surface as its corners do.
+    Such a face plans as the plane of its mean normal with the friction cone
+    reduced by its spread, its contacts placed on its true triangles (as a
+    patch's): a large tolerance costs friction. Patches (several exact faces,
+    asked for with ``patch_angle``) are not warned of.
     """
     normals = np.array([face.normal for face in faces])[labels]
     offsets = np.array([face.offset for face in faces])[labels]
     corners = np.einsum("tij,tj->ti", np.asarray(mesh.triangles), normals) - offsets[:, None]
     bend = np.zeros(len(faces))
     np.maximum.at(bend, labels, np.abs(corners).max(axis=1))
-    patch = np.array([face.spread > 0 for face in faces])
+    pairs = np.unique(np.c_[labels, exact_labels], axis=0)
+    patch = np.bincount(pairs[:, 0], minlength=len(faces)) > 1
     bent = np.flatnonzero((bend > BENT_FACE * size) & ~patch)
     if len(bent):
         worst = int(bent[np.argmax(bend[bent])])
         warnings.warn(
             f"{source}: {len(bent)} face(s) bend off their planes by up to "
             f"{bend[worst] * 1e3:.2g} mm (face {worst}, angle tolerance "
-            f"{np.degrees(angle_tolerance):.3g} deg): the planner takes them as flat, so "
-            "contacts on them may lie that far from the surface",
+            f"{np.degrees(angle_tolerance):.3g} deg) and their normals by up to "
+            f"{np.degrees(max(faces[k].spread for k in bent)):.3g} deg: the planner places "
+            "contacts on their true triangles and reduces the friction cone by that angle",
             FcgraspWarning,
             stacklevel=3,
         )

@@ -394,6 +394,10 @@ def test_bent_faces_are_reported_with_their_depth():
         polyhedron_from_arrays(mesh.vertices, mesh.faces, "cyl", angle_tolerance=np.radians(12))
     depth = float(re.search(r"by up to ([0-9.]+) mm", str(caught[0].message)).group(1))
     assert depth > 0.77
+    # A face of three facets has its outer ones 11.25 deg off its mean normal: its spread,
+    # by which the friction cone is reduced (its contacts go onto the true facets).
+    spread = float(re.search(r"normals by up to ([0-9.]+) deg", str(caught[0].message)).group(1))
+    assert spread == pytest.approx(11.25, abs=0.1)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         load_polyhedron(OBJECTS / "box.obj")
