@@ -71,8 +71,10 @@ def test_ctrl_c_writes_the_summary_of_what_finished_and_a_rerun_does_the_rest(tm
     template.write_text(QUICK)
     out = tmp_path / "out"
     objects = [str(OBJECTS / name) for name in ("box.obj", "cube.stl", "tetrahedron.stl")]
+    # One worker: when the first run finishes the second is running and the third waits,
+    # whatever the machine's speed (with two, the other two could finish before the signal).
     command = [sys.executable, "-m", "executor.cli", "batch", "--objects", *objects,
-               "--template", str(template), "--out", str(out), "--jobs", "2"]  # fmt: skip
+               "--template", str(template), "--out", str(out), "--jobs", "1"]  # fmt: skip
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
     batch = subprocess.Popen(command, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
                              env=env)  # fmt: skip
