@@ -66,18 +66,24 @@ def test_a_rerun_with_other_settings_is_refused(tmp_path, capsys):
     assert main([*base, "--out", str(out), "--mu", "0.3", "--force"]) == 1
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_writes_the_summary_of_what_finished_and_a_rerun_does_the_rest(tmp_path):
     template = tmp_path / "quick.toml"
     template.write_text(QUICK)
     out = tmp_path / "out"
     objects = [str(OBJECTS / name) for name in ("box.obj", "cube.stl", "tetrahedron.stl")]
-    # One worker: when the first run finishes the second is running and the third waits,
-    # whatever the machine's speed (with two, the other two could finish before the signal).
+    # One worker: when the first run finishes, the second is running and the third waits.
     command = [sys.executable, "-m", "executor.cli", "batch", "--objects", *objects,
                "--template", str(template), "--out", str(out), "--jobs", "1"]  # fmt: skip
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
+    # SIGINT as a terminal delivers it: a shell that runs this suite in the background
+    # (`cmd &`) leaves SIGINT ignored in its children, and Python then never raises
+    # KeyboardInterrupt, so the child restores the default before it starts.
     batch = subprocess.Popen(command, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-                             env=env)  # fmt: skip
+                             env=env, preexec_fn=_default_sigint)  # fmt: skip
     for line in batch.stderr:  # the first finished run
         if line.startswith("[1/3]"):
             break
