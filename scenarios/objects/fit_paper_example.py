@@ -34,25 +34,11 @@ import numpy as np
 from design_paper_example import ALPHA, DOUBLE, NP, TABLE_1, angle_table, classify, polygon
 from shapely.geometry import Point, Polygon
 
+from fcgrasp.paper_example import TABLE_2, U_OB_P
+
 COLUMNS = ("d1_s", "d1_p", "d2_s", "d2_p", "d3_p", "d4_p", "area_p", "area_f_s", "area_u_ob_s")
 HEADS = ("d1^s", "d1^p", "d2^s", "d2^p", "d3^p", "d4^p", "P^p", "F^s", "U_ob^s")
 AREAS = {"area_p", "area_f_s", "area_u_ob_s"}
-
-TABLE_2 = {
-    (1, 2, 4): (2.5, 2.7, 8.7, 9.2, 4.0, 10, 7.5, 21, 26.25),
-    (1, 2, 5): (3.4, 3.6, 5, 7, 2.5, 8.8, 12, 15, 21.75),
-    (1, 2, 7): (None, None, None, None, 1.5, 3.8, 10, 4.8, 16.80),
-    (1, 3, 4): (1.4, 2.5, 6.8, 9, 3.3, 8.0, 28, 20.40, 26.25),
-    (1, 3, 5): (0.4, 0.42, 7.0, 7.8, 1.5, 8.1, 30, 26.25, 26.25),
-    (1, 3, 7): (4.0, 3.0, 4.2, 4, 0.8, 5.0, 9.5, 15, 25.50),
-    (1, 4, 5): (2.6, 2.6, 6.8, 6.5, 1.8, 6.5, 28, 19.5, 26.25),
-    (1, 4, 6): (0.15, 0.5, 8.8, 7.0, 1.2, 6.6, 25, 25.95, 25.95),
-    (1, 4, 7): (2.1, 2.2, 5.8, 6.4, 3.8, 8.7, 8.0, 15.75, 25.95),
-    (2, 3, 7): (1.9, 2.6, 6.2, 4, 4.2, 9.5, 9.5, 15.75, 19.35),
-    (2, 4, 7): (0.3, 0.9, 7.2, 7.2, 4.4, 10, 7.5, 20.75, 20.75),
-    (3, 6, 7): (0.1, 1.5, 2, 7.7, 6.8, 15, 4.0, 5.7, 24.3),
-}
-"""Table 2 (cm, cm²); None: "-" (c_m outside F, q1 = 0)."""
 
 TABLE_3_Q = {
     (1, 2, 4): 0.2202, (1, 2, 5): 0.1535, (1, 2, 7): 0.0, (1, 3, 4): 0.3679,
@@ -60,9 +46,6 @@ TABLE_3_Q = {
     (1, 4, 7): 0.1562, (2, 3, 7): 0.1617, (2, 4, 7): 0.3168, (3, 6, 7): 0.0863,
 }  # fmt: skip
 """Table 3's Q."""
-
-U_OB_P = 32.0
-"""Table 2's area(U_ob^p), cm²: the convex hull of the object's section, not its area."""
 
 PREVIOUS_ANGLES_DEG = (176.1967, 65.5430, 44.5541, 0.0, 289.3056, 162.2351, 262.1165)
 """Normal angles of #1-#7 of the previous (non-convex) reconstruction: the fit's start."""

@@ -2,24 +2,8 @@
 
 import pytest
 
+from fcgrasp.paper_example import TABLE_2, U_OB_P
 from fcgrasp.quality import QualityMeasures, quality_from_measures
-
-# Table 2 with its columns decoded (READING-NOTES.md): d1^s, d1^p, d2^s, d2^p, d3^p, d4^p,
-# area(P^p), area(F^s), area(U_ob^s); cm and cm². area(U_ob^p) = 32 cm², A_ov^s = 0.
-TABLE_2 = {
-    (1, 2, 4): (2.5, 2.7, 8.7, 9.2, 4.0, 10, 7.5, 21, 26.25),
-    (1, 2, 5): (3.4, 3.6, 5, 7, 2.5, 8.8, 12, 15, 21.75),
-    (1, 2, 7): (None, None, None, None, 1.5, 3.8, 10, 4.8, 16.80),
-    (1, 3, 4): (1.4, 2.5, 6.8, 9, 3.3, 8.0, 28, 20.40, 26.25),
-    (1, 3, 5): (0.4, 0.42, 7.0, 7.8, 1.5, 8.1, 30, 26.25, 26.25),
-    (1, 3, 7): (4.0, 3.0, 4.2, 4, 0.8, 5.0, 9.5, 15, 25.50),
-    (1, 4, 5): (2.6, 2.6, 6.8, 6.5, 1.8, 6.5, 28, 19.5, 26.25),
-    (1, 4, 6): (0.15, 0.5, 8.8, 7.0, 1.2, 6.6, 25, 25.95, 25.95),
-    (1, 4, 7): (2.1, 2.2, 5.8, 6.4, 3.8, 8.7, 8.0, 15.75, 25.95),
-    (2, 3, 7): (1.9, 2.6, 6.2, 4, 4.2, 9.5, 9.5, 15.75, 19.35),
-    (2, 4, 7): (0.3, 0.9, 7.2, 7.2, 4.4, 10, 7.5, 20.75, 20.75),
-    (3, 6, 7): (0.1, 1.5, 2, 7.7, 6.8, 15, 4.0, 5.7, 24.3),
-}
 
 # Table 3: q1, q2, q3, Q.
 TABLE_3 = {
@@ -51,7 +35,7 @@ def quality_of(row):
         area_p=area_p,
         area_f_s=area_f,
         area_u_ob_s=area_uob_s,
-        area_u_ob_p=32.0,
+        area_u_ob_p=U_OB_P,
     )
     return quality_from_measures(measures, KIND.get(row, "simple-opposite-parallel"))
 
