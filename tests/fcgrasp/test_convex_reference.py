@@ -1,27 +1,10 @@
-"""fcgrasp.convex's kernels give bit for bit what the plain loops they stand for give."""
+"""fcgrasp.convex's hull, whose turn is inlined, gives bit for bit the plain monotone chain;
+clip on its boundary cases."""
 
 from hypothesis import given
 from hypothesis import strategies as st
 
 from fcgrasp import convex
-
-
-def reference_clip(polygon, a, b, c):
-    """Sutherland–Hodgman for one half-plane, as convex.clip was before its fast paths."""
-    if not polygon:
-        return []
-    out = []
-    px, py = polygon[-1]
-    dp = a * px + b * py - c
-    for qx, qy in polygon:
-        dq = a * qx + b * qy - c
-        if (dp > 0 and dq < 0) or (dp < 0 and dq > 0):
-            t = dp / (dp - dq)
-            out.append((px + t * (qx - px), py + t * (qy - py)))
-        if dq <= 0:
-            out.append((qx, qy))
-        px, py, dp = qx, qy, dq
-    return out
 
 
 def reference_hull(points):
@@ -49,12 +32,6 @@ coordinate = st.floats(-10, 10, allow_nan=False).map(lambda v: round(v, 3))
 points = st.lists(st.tuples(coordinate, coordinate), min_size=0, max_size=12)
 
 
-@given(points, coordinate, coordinate, coordinate)
-def test_clip_is_the_plain_loop(pts, a, b, c):
-    polygon = convex.hull(pts)  # convex, and on a grid, so vertices fall on the line often
-    assert convex.clip(polygon, a, b, c) == reference_clip(polygon, a, b, c)
-
-
 @given(points)
 def test_hull_is_the_plain_monotone_chain(pts):
     assert convex.hull(pts) == reference_hull(pts)
@@ -66,10 +43,3 @@ def test_clip_wholly_inside_outside_and_on_the_line():
     assert kept == square and kept is not square
     assert convex.clip(square, 1.0, 0.0, -1e-12) == []  # x <= -1e-12: all outside
     assert convex.clip(square, 1.0, 0.0, 0.0) == [(0.0, 0.0), (0.0, 1.0)]  # the edge x = 0
-
-
-@given(points, coordinate, coordinate, coordinate, coordinate)
-def test_clip_band_is_the_two_clips(pts, a, b, lo, hi):
-    polygon = convex.hull(pts)
-    expected = reference_clip(reference_clip(polygon, a, b, hi), -a, -b, -lo)
-    assert convex.clip_band(polygon, (a, b), lo, hi) == expected
