@@ -14,7 +14,6 @@ phalanx). Fingers are 1 and 2, the thumb is 3 (DESIGN.md).
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -24,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from executor.native_output import captured_stderr, write_stderr
+from executor.plans.json_fields import read_json
 from fcgrasp.errors import InputError
 
 HAND_DIR = Path(__file__).resolve().parents[2] / "hand_model" / "urdf"
@@ -119,7 +119,7 @@ def _tip_radius(collision_model: pin.GeometryModel) -> float:
 
 
 def _read_poses(path: Path, model: pin.Model) -> dict[str, np.ndarray]:
-    document = json.loads(Path(path).read_text())
+    document = read_json(Path(path))
     names = list(model.names[2:])
     poses = {}
     for pose_name, values in document["poses"].items():
