@@ -25,7 +25,7 @@ from fcgrasp.patches import (
     DEFAULT_PATCH_FLATNESS,
     merge_patches,
 )
-from fcgrasp.pieces import join_pieces
+from fcgrasp.pieces import convex_parts, join_pieces
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.support import table_support_faces
 from fcgrasp.urdf import read_urdf
@@ -215,9 +215,10 @@ def polyhedron_from_arrays(
             stacklevel=2,
         )
     _check_triangles(mesh, source, size)
-    pieces = 1
+    pieces, parts = 1, ()
     if not _one_closed_body(mesh, source):
-        mesh, pieces = join_pieces(mesh, source)
+        mesh, joined = join_pieces(mesh, source)
+        pieces, parts = len(joined), convex_parts(joined, size)
     _orient(mesh, source)
 
     distance = _patch_distance(patch_distance, size)
@@ -242,6 +243,7 @@ def polyhedron_from_arrays(
         patch_angle=float(patch_angle),
         patch_distance=distance,
         pieces=pieces,
+        convex_parts=parts,
     )
 
 

@@ -17,6 +17,12 @@ solid at most ``3 · 0.6 · JOIN_GAP`` of its size larger (18 µm on a 10 cm
 object), far below every tolerance of the planner and the executor (0.1 mm).
 
 Pieces still apart after the union are an error that names them and the gap.
+
+When every piece is convex (a convex decomposition's are), the pieces are kept
+(:func:`convex_parts`): their union is the solid, so a simulator that needs convex
+shapes takes them as its collision shape, exact to the join's offset, where an
+approximate decomposition of the joined solid stands out of it and does not rest
+where the planner puts it (docs/execution.md, "The object's collision shape").
 """
 
 from __future__ import annotations
@@ -40,9 +46,16 @@ _SIMPLIFY = 1e-5
 """Edges shorter than this (of the size) that the union leaves are collapsed."""
 
 
-def join_pieces(mesh: trimesh.Trimesh, source: str) -> tuple[trimesh.Trimesh, int]:
-    """One closed solid from a mesh of closed pieces that overlap or touch, and how many
-    pieces it was made of."""
+CONVEX_PIECE = 1e-6
+"""A piece is convex when no vertex stands farther than this (of the object's size) out of
+the plane of any of its faces: a decomposition's hulls written with 6 or more digits."""
+
+
+def join_pieces(
+    mesh: trimesh.Trimesh, source: str
+) -> tuple[trimesh.Trimesh, list[trimesh.Trimesh]]:
+    """One closed solid from a mesh of closed pieces that overlap or touch, and the pieces
+    it was made of."""
     import manifold3d  # a few-face polyhedron in one piece never needs it
 
     size = float(np.ptp(mesh.vertices, axis=0).max())
@@ -63,7 +76,24 @@ def join_pieces(mesh: trimesh.Trimesh, source: str) -> tuple[trimesh.Trimesh, in
     bodies = union.decompose()
     if len(bodies) > 1:
         raise MeshError(_apart_message(source, pieces, [_trimesh(b) for b in bodies], size))
-    return _trimesh(union), len(pieces)
+    return _trimesh(union), pieces
+
+
+def convex_parts(pieces: list[trimesh.Trimesh], size: float) -> tuple[np.ndarray, ...]:
+    """The vertices of each piece when every piece is convex (no vertex more than
+    :data:`CONVEX_PIECE` of ``size`` out of a face's plane), else ().
+
+    Orientation-free: a piece wound inside out has negative volume and its faces'
+    planes are read the other way round."""
+    parts = []
+    for piece in pieces:
+        normals = np.asarray(piece.face_normals) * np.sign(piece.volume or 1.0)
+        corners = piece.vertices[piece.faces[:, 0]]
+        heights = piece.vertices @ normals.T - np.einsum("ij,ij->i", corners, normals)
+        if heights.max() > CONVEX_PIECE * size:
+            return ()
+        parts.append(np.array(piece.vertices))
+    return tuple(parts)
 
 
 def _trimesh(solid) -> trimesh.Trimesh:

@@ -126,6 +126,10 @@ class Polyhedron:
     """h (metres): how far a patch's corners may lie off its plane."""
     pieces: int = 1
     """How many closed pieces the mesh was joined from (:mod:`fcgrasp.pieces`)."""
+    convex_parts: tuple[np.ndarray, ...] = ()
+    """The vertices of each of those pieces when every one is convex, else (): their hulls
+    make up the solid, the simulator's exact collision shape
+    (:func:`fcgrasp.pieces.convex_parts`)."""
     uncontactable: dict[int, str] = dataclasses.field(default_factory=dict)
     """Faces no fingertip can touch, with the reason (:mod:`fcgrasp.contactable`)."""
 

@@ -359,7 +359,7 @@ def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutc
     t = time.perf_counter()
     to_execute = GraspToExecute(
         polyhedron.mesh, properties, scenario.mu, pose, chosen.q,
-        solution.forces, grasp.points, grasp.normals, approach,
+        solution.forces, grasp.points, grasp.normals, approach, polyhedron.convex_parts,
     )  # fmt: skip
     cache = cache_dir if cache_dir is not None else default_cache_dir()  # never beside inputs
     simulated = simulate(hand, to_execute, scenario.settings, out_dir=out, cache_dir=cache)

@@ -7,9 +7,15 @@ inertia tensor (uniform density, trimesh). A vertex is v_B = R_pᵀ (v_O − c),
 and T_WO = T_WB · T_BO with T_BO = (R_pᵀ, −R_pᵀ c).
 
 Collision shape: a convex mesh is the convex hull of its vertices
-(``GEOM_MESH`` with ``vertices=``, which Bullet hulls). A concave polyhedron is
-cut into convex pieces exactly (:func:`convex_pieces`: planes of faces at its
-reflex edges, each side of a cut split into its connected bodies), written as
+(``GEOM_MESH`` with ``vertices=``, which Bullet hulls). A mesh joined from convex
+pieces (a convex decomposition's, as pybullet_data's random_urdfs are) is those
+pieces (:func:`piece_parts`), exactly the solid the planner planned on, to the
+join's offset of 1e-4 of its size; V-HACD's hulls of the joined solid stood up to a
+millimetre out of it, the object rocked onto them in the settle, and 23 of 26 drops
+of a 100-object sample were grasps the object had moved away from before the lift.
+Any other concave polyhedron is cut into convex pieces exactly
+(:func:`convex_pieces`: planes of faces at its reflex edges, each side of a cut
+split into its connected bodies), written as
 one OBJ of parts (one ``o`` per piece, one convex hull each in Bullet) and
 cached on disk (:func:`default_cache_dir`, the user's cache directory, never beside the
 input files) by a hash of the mesh and of the decomposition's settings. Each cache file
@@ -58,6 +64,8 @@ EXACT_VERSION = "exact-2"
 """Version of :func:`convex_pieces`, part of its cache key: change it with the algorithm, so
 no cache serves a decomposition the new one would not make. 2: each side of a cut is split
 into its connected bodies (version 1 kept both arms of a U as one piece, hulled into a block)."""
+PIECES_VERSION = "pieces-1"
+"""Version of :func:`piece_parts`, part of its cache key."""
 VHACD_VERSION = "vhacd-1"
 """Version of :func:`vhacd_parts`, part of its cache key."""
 VHACD_RESOLUTION = 100_000
@@ -288,6 +296,28 @@ def exact_parts(
     return out
 
 
+def piece_parts(parts_b: tuple[np.ndarray, ...], cache_dir: Path, rebuild: bool = False) -> Path:
+    """An OBJ of the hulls of given convex pieces (body-frame vertices), cached by content:
+    Bullet's mesh shape reads parts from a file only, and remembers a file by its name.
+
+    ``rebuild`` ignores a cached file (one Bullet did not load)."""
+    cache_dir = writable_cache_dir(cache_dir)
+    counts = np.array([len(part) for part in parts_b])
+    key = _mesh_key(np.concatenate(parts_b), counts[:, None], PIECES_VERSION)
+    out = cache_dir / f"pieces_{key}.obj"
+    if not rebuild and cached_intact(out):
+        return out
+    lines, offset = [], 1
+    for k, part in enumerate(parts_b):
+        hull = trimesh.Trimesh(part, process=False).convex_hull
+        lines.append(f"o piece_{k}")
+        lines.extend(f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in hull.vertices)
+        lines.extend(f"f {a + offset} {b + offset} {c + offset}" for a, b, c in hull.faces)
+        offset += len(hull.vertices)
+    store_cached(out, "\n".join(lines) + "\n")
+    return out
+
+
 def vhacd_parts(
     vertices_b: np.ndarray,
     triangles: np.ndarray,
@@ -350,23 +380,32 @@ def create_object_body(
     mu: float,
     pose: np.ndarray,
     cache_dir: Path | None = None,
-) -> tuple[int, bool]:
+    convex_parts: tuple[np.ndarray, ...] = (),
+) -> tuple[int, str]:
     """The object's body at world pose T_WO ``pose``; returns (body id, collision shape).
 
-    The shape is "convex hull", "exact convex pieces" or "V-HACD"; a concave object's
-    pieces are cached in ``cache_dir`` (None: :func:`default_cache_dir`).
+    The shape is "convex hull", "source convex pieces" (``convex_parts``, the
+    object-frame vertices of the convex pieces the mesh was joined from), "exact convex
+    pieces" or "V-HACD"; a concave object's pieces are cached in ``cache_dir`` (None:
+    :func:`default_cache_dir`).
     """
     import pybullet as p
 
     body_from_object = properties.body_from_object()
-    vertices_b = mesh.vertices @ body_from_object[:3, :3].T + body_from_object[:3, 3]
+    rotation, translation = body_from_object[:3, :3], body_from_object[:3, 3]
+    vertices_b = mesh.vertices @ rotation.T + translation
+    cache_dir = default_cache_dir() if cache_dir is None else Path(cache_dir)
     if _is_convex(mesh):
         kind = "convex hull"
         shape = p.createCollisionShape(
             p.GEOM_MESH, vertices=vertices_b.tolist(), physicsClientId=client
         )
+    elif convex_parts:
+        kind = "source convex pieces"
+        parts_b = tuple(part @ rotation.T + translation for part in convex_parts)
+        rebuild = lambda: piece_parts(parts_b, cache_dir, rebuild=True)  # noqa: E731
+        shape = _parts_shape(client, piece_parts(parts_b, cache_dir), rebuild)
     else:
-        cache_dir = default_cache_dir() if cache_dir is None else Path(cache_dir)
         kind, parts = "exact convex pieces", exact_parts(vertices_b, mesh.faces, cache_dir)
         rebuild = lambda: exact_parts(vertices_b, mesh.faces, cache_dir, rebuild=True)  # noqa: E731
         if parts is None:

@@ -92,7 +92,7 @@ class _Run:
         self.table = p.createMultiBody(0, plane, physicsClientId=c)
         p.changeDynamics(self.table, -1, lateralFriction=grasp.mu, physicsClientId=c)
         self.object, self.collision_shape = create_object_body(
-            c, grasp.mesh, grasp.properties, grasp.mu, grasp.pose, cache
+            c, grasp.mesh, grasp.properties, grasp.mu, grasp.pose, cache, grasp.convex_parts
         )
         self.body_to_object = grasp.properties.body_from_object()
         wrist = hand.wrist_pose(grasp.q)

@@ -64,7 +64,9 @@ class GraspToExecute:
 
     ``q`` is the IK configuration (Pinocchio order); ``forces`` (3, 3) the QP's
     forces of fingers 1, 2, 3 on the object and ``points`` (3, 3) the contacts,
-    both in the object frame.
+    both in the object frame. ``convex_parts`` are the vertices (object frame) of the
+    convex pieces the mesh was joined from, when it was
+    (:attr:`fcgrasp.polyhedron.Polyhedron.convex_parts`): the collision shape.
     """
 
     mesh: trimesh.Trimesh
@@ -76,6 +78,7 @@ class GraspToExecute:
     points: np.ndarray
     normals: np.ndarray
     approach: Approach | None = None
+    convex_parts: tuple[np.ndarray, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)

@@ -129,6 +129,27 @@ def test_pieces_sharing_vertices_with_other_triangulations_are_a_clear_error():
         polyhedron_from_arrays(*_arrays(_two_cubes(0.0)))
 
 
+def test_convex_pieces_are_kept_for_the_simulator_and_their_hulls_are_the_solid():
+    joined = polyhedron_from_arrays(*_arrays(_two_cubes(1e-6)))
+    assert len(joined.convex_parts) == 2
+    for part, x_min in zip(sorted(joined.convex_parts, key=lambda v: v[:, 0].min()),
+                           (-0.025, 0.025 + 1e-6), strict=True):  # fmt: skip
+        assert len(part) == 8  # the cube's own corners, not the grown ones
+        assert part[:, 0].min() == pytest.approx(x_min, abs=1e-12)
+        assert np.ptp(part, axis=0) == pytest.approx([0.05] * 3, abs=1e-12)
+
+
+def test_a_concave_piece_keeps_no_parts():
+    # An L of two boxes as one piece (concave), touching a cube: the simulator must
+    # decompose the solid itself.
+    ell = trimesh.creation.box(extents=(0.06, 0.02, 0.02)).union(
+        trimesh.creation.box(extents=(0.02, 0.02, 0.06)).apply_translation([-0.02, 0, 0.02])
+    )
+    cube = trimesh.creation.box(extents=(0.02, 0.02, 0.02)).apply_translation([0.04 + 1e-6, 0, 0])
+    joined = polyhedron_from_arrays(*_arrays(trimesh.util.concatenate([ell, cube])))
+    assert joined.pieces == 2 and joined.convex_parts == ()
+
+
 def test_pieces_apart_are_an_error_naming_the_gap():
     with pytest.raises(MeshError, match=r"2 pieces that do not join .* lie 1 mm from the others"):
         polyhedron_from_arrays(*_arrays(_two_cubes(0.001)))

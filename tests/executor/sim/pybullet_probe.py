@@ -17,14 +17,16 @@ PROBE_RADIUS = 1e-4
 
 
 @contextmanager
-def probed(mesh: trimesh.Trimesh, cache_dir: Path) -> Iterator[tuple[Callable, str]]:
+def probed(
+    mesh: trimesh.Trimesh, cache_dir: Path, convex_parts: tuple[np.ndarray, ...] = ()
+) -> Iterator[tuple[Callable, str]]:
     """(distance from the object to a point as Bullet computes it, the collision shape's kind)."""
     with redirected_output(Path("/dev/null")):
         import pybullet as p
     client = p.connect(p.DIRECT)
     try:
         body, shape = create_object_body(
-            client, mesh, mass_properties(mesh, 0.1), 0.5, np.eye(4), cache_dir
+            client, mesh, mass_properties(mesh, 0.1), 0.5, np.eye(4), cache_dir, convex_parts
         )
         sphere = p.createCollisionShape(p.GEOM_SPHERE, radius=PROBE_RADIUS, physicsClientId=client)
         probe = p.createMultiBody(0, sphere, physicsClientId=client)

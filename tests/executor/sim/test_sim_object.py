@@ -127,3 +127,25 @@ def test_pybullet_sees_the_u_channel(tmp_path):
         assert shape == "exact convex pieces"
         # 20 mm to the arms and to the base, less the probe's radius
         assert distance([0.0, 0.01, 0.02]) == pytest.approx(0.02 - PROBE_RADIUS, abs=1e-5)
+
+
+def test_a_solid_joined_from_convex_pieces_collides_as_those_pieces(tmp_path):
+    """The U as three boxes 1 um apart (a convex decomposition's pieces, as random_urdfs
+    are): Bullet's shape is the pieces, so the channel is empty and the walls are where
+    the planner's joined solid has them."""
+    from fcgrasp.loading import polyhedron_from_arrays
+
+    gap = 1e-6
+    pieces = [
+        box(bounds=[(-0.02 + gap, -0.03, 0.0), (0.02 - gap, -0.01, 0.04)]),
+        box(bounds=[(-0.04, -0.03, 0.0), (-0.02, 0.03, 0.04)]),
+        box(bounds=[(0.02, -0.03, 0.0), (0.04, 0.03, 0.04)]),
+    ]
+    joined = trimesh.util.concatenate(pieces)
+    polyhedron = polyhedron_from_arrays(joined.vertices, joined.faces)
+    assert polyhedron.pieces == 3 and len(polyhedron.convex_parts) == 3
+    with probed(polyhedron.mesh, tmp_path, polyhedron.convex_parts) as (distance, shape):
+        assert shape == "source convex pieces"
+        assert distance([0.0, 0.01, 0.02]) == pytest.approx(0.02 - PROBE_RADIUS, abs=1e-5)
+        assert distance([0.0, -0.04, 0.02]) == pytest.approx(0.01 - PROBE_RADIUS, abs=1e-5)
+        assert distance([0.05, 0.0, 0.02]) == pytest.approx(0.01 - PROBE_RADIUS, abs=1e-5)
