@@ -1,30 +1,58 @@
 """Which faces a fingertip can touch, decided before §3.1 rather than found out at §4.
 
 A contact keeps the security distance from its face's border (§4), and a
-fingertip of radius r cannot touch a point lower than r above the table: its
-sphere would go through the table. A face with no point at least the security
-distance inside its border, or with no such point r or more above the table,
-takes no contact; the planner drops it before §3.1, so the cubic stages never
-see it. A face partly lower than r is kept by its part above r (its polygon
-is clipped to z >= z_min + r), so that §4 places no contact below r.
+fingertip sphere of radius r touching a face must stay clear of the table. Heights
+are measured along ``up``, the table's normal in the object frame (+z for a mesh as
+it stands; a run passes its resting pose's). The sphere's centre lies r out along the
+face's outward normal n, so its lowest point is h + r (n · up) − r above the table
+for a contact at height h: the contact needs h >= r (1 − n · up)
+(:func:`tip_clear_height`), r on a wall, 2r under an overhang, less on a face
+turned up. A face with no point at least the security distance inside its border,
+or none at that height, takes no contact; the planner drops it before §3.1, so the
+cubic stages never see it. A face partly lower is kept by its part above (its
+polygon is clipped), so that §4 places no contact lower.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
 from fcgrasp import convex
+from fcgrasp.errors import InputError
 from fcgrasp.polyhedron import Face, Polyhedron
+
+UP = (0.0, 0.0, 1.0)
+"""The table's normal for a mesh as it stands (DESIGN.md: z up, the object on z = min z)."""
+
+
+def tip_clear_height(tip_radius: float, outward_up: float, spread: float = 0.0) -> float:
+    """The least height above the table of a contact whose fingertip sphere (radius
+    ``tip_radius``) clears the table, on a face whose outward normal n has n · up =
+    ``outward_up``: r (1 − cos(θ + spread)), θ the angle of n from up. ``spread`` (the
+    patch's, radians) covers every true normal within it of n."""
+    angle = math.acos(max(-1.0, min(1.0, outward_up))) + spread
+    return tip_radius * (1.0 - math.cos(min(math.pi, angle)))
+
+
+def unit_up(up) -> np.ndarray:
+    """``up`` as a unit 3-vector (:class:`InputError` when it is not a finite non-zero one)."""
+    vector = np.asarray(up, dtype=float).reshape(-1)
+    norm = float(np.linalg.norm(vector)) if vector.shape == (3,) else 0.0
+    if not (np.isfinite(vector).all() and norm > 0):
+        raise InputError(f"the up direction must be a non-zero 3-vector, got {up!r}")
+    return vector / norm
 
 
 def contactable_polyhedron(
-    polyhedron: Polyhedron, security_distance: float, tip_radius: float
+    polyhedron: Polyhedron, security_distance: float, tip_radius: float, up=UP
 ) -> Polyhedron:
     """The polyhedron to plan on: uncontactable faces marked with their reason, faces partly
-    below the fingertip radius clipped to the part above it."""
-    table = float(polyhedron.vertices[:, 2].min())
+    too low for the fingertip clipped to the part high enough."""
+    up = unit_up(up)
+    table = float((polyhedron.vertices @ up).min())
     size = float(np.ptp(polyhedron.vertices, axis=0).max())
     support = set(polyhedron.support_faces)
     faces = list(polyhedron.faces)
@@ -34,18 +62,23 @@ def contactable_polyhedron(
             continue
         one_convex = not face.holes and len(face.convex_pieces) == 1 and len(face.vertices) >= 3
         check = _convex_face if one_convex else _any_face
-        reason, clipped = check(face, table + tip_radius if tip_radius > 0 else None,
-                                security_distance, size)  # fmt: skip
+        lowest = None
+        if tip_radius > 0:
+            clear = tip_clear_height(tip_radius, -float(face.normal @ up), face.spread)
+            patch = polyhedron.patch_distance if face.spread > 0 else 0.0  # the true surface
+            lowest = table + clear + patch
+        reason, clipped = check(face, up, lowest, security_distance, size)
         if reason == "degenerate":
             reasons[face.id] = "has no area (its outline is degenerate)"
         elif reason == "low":
             reasons[face.id] = (
-                f"lies lower than the fingertip radius ({tip_radius * 1e3:.3g} mm) above the table"
+                f"lies too low above the table for the fingertip (radius {tip_radius * 1e3:.3g} "
+                f"mm) to touch it clear of the table"
             )
         elif reason == "narrow":
             reasons[face.id] = (
                 f"has no point {security_distance * 1e3:.3g} mm (the security distance) "
-                "inside its border" + (" above the fingertip radius" if tip_radius > 0 else "")
+                "inside its border" + (" high enough for the fingertip" if tip_radius > 0 else "")
             )
         elif clipped is not None:
             faces[face.id] = clipped
@@ -54,16 +87,19 @@ def contactable_polyhedron(
 
 Check = tuple[str | None, Face | None]
 """Why a face cannot take a contact ("degenerate", "low", "narrow"; None: it can) and the
-face cut to its part above the fingertip radius when that is less than all of it."""
+face cut to its part high enough for the fingertip when that is less than all of it."""
 
 
-def _convex_face(face: Face, lowest: float | None, security_distance: float, size: float) -> Check:
+def _convex_face(
+    face: Face, up: np.ndarray, lowest: float | None, security_distance: float, size: float
+) -> Check:
     """:data:`Check` of a convex face without holes, by the planner's convex kernel: the
-    points of a convex polygon at least d inside its border are its edges moved in by d."""
+    points of a convex polygon at least d inside its border are its edges moved in by d;
+    ``lowest`` the least height along ``up`` of a contact (None: any)."""
     piece = face.convex_pieces[0]
     if lowest is not None:
-        gradient = face.frame[:2, 2]  # z(a, b) = centroid_z + (a, b) . gradient
-        level = lowest - face.centroid[2]
+        gradient = face.frame[:2] @ up  # height(a, b) = centroid . up + (a, b) . gradient
+        level = lowest - face.centroid @ up
         if float(np.hypot(*gradient)) < 1e-12:  # a horizontal face: all of it or none
             piece = piece if level <= 0 else []
         else:
@@ -77,13 +113,15 @@ def _convex_face(face: Face, lowest: float | None, security_distance: float, siz
     return None, None
 
 
-def _any_face(face: Face, lowest: float | None, security_distance: float, size: float) -> Check:
+def _any_face(
+    face: Face, up: np.ndarray, lowest: float | None, security_distance: float, size: float
+) -> Check:
     """:data:`Check` of any face, by shapely (holes, non-convex outlines, degenerate rings)."""
     region = _region(face)
     if region.is_empty:
         return "degenerate", None
     if lowest is not None:
-        region = region.intersection(_above(face, lowest, size))
+        region = region.intersection(_above(face, up, lowest, size))
         if region.is_empty or region.area <= 1e-12 * size * size:
             return "low", None
     if region.buffer(-security_distance).is_empty:
@@ -104,13 +142,14 @@ def _region(face: Face):
     return region if region.is_valid else region.buffer(0)
 
 
-def _above(face: Face, height: float, size: float):
-    """The half-plane of the face's 2-D frame where the face's plane lies at z >= height."""
+def _above(face: Face, up: np.ndarray, height: float, size: float):
+    """The half-plane of the face's 2-D frame where the face's plane lies at least
+    ``height`` along ``up``."""
     from shapely.geometry import Polygon
 
-    # z(a, b) = centroid_z + a u_z + b v_z over the face's frame (u, v).
-    gradient = face.frame[:2, 2]
-    level = height - face.centroid[2]
+    # height(a, b) = centroid . up + a (u . up) + b (v . up) over the face's frame (u, v).
+    gradient = face.frame[:2] @ up
+    level = height - face.centroid @ up
     far = 20.0 * size
     norm = float(np.hypot(*gradient))
     if norm < 1e-12:  # a horizontal face: all of it or none

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fcgrasp.closure import DEFAULT_CONE_EDGES, ClosureResult, check_force_closure
-from fcgrasp.contactable import contactable_polyhedron
+from fcgrasp.contactable import UP, contactable_polyhedron, unit_up
 from fcgrasp.contacts import ContactConstruction, construct_contacts
 from fcgrasp.errors import InputError
 from fcgrasp.grasp_plane import FaceTooNarrow, GraspPlane, GraspPlaneError, build_grasp_plane
@@ -89,6 +89,9 @@ class Plan:
     """μ' = tan(atan μ − δ) that §3.1-§4 used on planar patches of spread δ; None: μ."""
     security_distance: float = DEFAULT_SECURITY_DISTANCE
     tip_radius: float = 0.0
+    up: tuple[float, float, float] = UP
+    """The table's normal in the object frame, along which heights for the fingertip are
+    measured (:mod:`fcgrasp.contactable`)."""
 
     @property
     def reason(self) -> str | None:
@@ -152,10 +155,12 @@ def plan(
     security_distance: float = DEFAULT_SECURITY_DISTANCE,
     cone_edges: int = DEFAULT_CONE_EDGES,
     tip_radius: float = 0.0,
+    up=UP,
 ) -> Plan:
     """Plan up to ``top_k`` verified grasps on different face sets, best Q first.
 
-    Faces no fingertip of radius ``tip_radius`` can touch are dropped first
+    Faces no fingertip of radius ``tip_radius`` can touch clear of the table (normal
+    ``up`` in the object frame; +z: the mesh as it stands) are dropped first
     (:mod:`fcgrasp.contactable`). On planar patches (:mod:`fcgrasp.patches`) the
     stages use μ' = tan(atan μ − δ), and each grasp is verified on the true surface
     at μ.
@@ -177,9 +182,11 @@ def plan(
     if not (np.isfinite(tip_radius) and tip_radius >= 0):
         raise InputError(f"fingertip radius must be >= 0 metres, got {tip_radius}")
     check_cone_edges(cone_edges)  # checked up front: a plan may end before any closure test
-    polyhedron = contactable_polyhedron(polyhedron, security_distance, tip_radius)
+    up = unit_up(up)
+    polyhedron = contactable_polyhedron(polyhedron, security_distance, tip_radius, up)
     planning_mu = reduced_mu(mu, polyhedron.spread)
     settings = {"security_distance": security_distance, "tip_radius": tip_radius}
+    settings["up"] = tuple(float(v) for v in up)
     settings["planning_mu"] = None if planning_mu == mu else planning_mu
     if planning_mu == 0:
         return Plan(polyhedron, mu, [], [], [], **settings)

@@ -54,6 +54,7 @@ def plan_document(result: Plan, scale: float = 1.0) -> dict:
         "planning_mu": result.planning_mu,
         "security_distance": result.security_distance,
         "tip_radius": result.tip_radius,
+        "up": list(result.up),
         "face_sets": face_sets,
         "grasp": grasps[0] if grasps else None,
         "grasps": grasps,

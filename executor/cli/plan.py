@@ -36,8 +36,9 @@ def add_parser(subparsers) -> None:
         type=float,
         default=0.0,
         metavar="M",
-        help="fingertip radius (m): no contact lower than this above the table (default 0; "
-        "fcgrasp run passes the hand's)",
+        help="fingertip radius r (m): no contact whose fingertip sphere would meet the table, "
+        "r (1 - n.z) above it for a face of outward normal n (default 0; fcgrasp run passes "
+        "the hand's)",
     )
     parser.add_argument("--cone-edges", type=int, default=8, help="friction cone edges m")
     parser.add_argument(

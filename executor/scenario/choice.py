@@ -3,9 +3,9 @@
 The candidates are :func:`executor.reaching.reach.candidates`: each grasp as planned,
 then with fingers 1 and 2 swapped, then the next grasp. For each, in that order:
 
-1. contacts lower than the fingertip radius above the table at the run's pose are
-   skipped (the planner keeps contacts that high itself when the object stands as its
-   mesh does; this catches a pose that turns it over, docs/execution.md);
+1. contacts too low for the fingertip to clear the table at the run's pose are
+   skipped (the planner keeps contacts that high itself, measured along the run's
+   up; this catches a plan made for another pose, docs/execution.md);
 2. the force QP (cheap, and independent of the hand's joints): infeasible forces skip
    the candidate, so a grasp the hand cannot hold never costs an IK solve;
 3. reach and approach (:func:`reach_one`);
@@ -48,13 +48,20 @@ class Choice:
 
 def low_contact(grasp, pose: np.ndarray, lowest: float, tip_radius: float) -> str | None:
     """Why a grasp's contact is out of a fingertip's reach at world pose T_WO ``pose``
-    (lower than ``tip_radius`` above the object's lowest point ``lowest``), or None."""
+    (its fingertip sphere would meet the table: the contact is lower than
+    :func:`fcgrasp.contactable.tip_clear_height` above the object's lowest point
+    ``lowest``), or None."""
+    from fcgrasp.contactable import tip_clear_height
+
     heights = np.asarray(grasp.points) @ pose[2, :3] + pose[2, 3] - lowest
-    for k, height in enumerate(heights):
-        if height < tip_radius - 1e-9:
+    outward_up = -np.asarray(grasp.normals) @ pose[2, :3]
+    for k, (height, dot) in enumerate(zip(heights, outward_up, strict=True)):
+        needed = tip_clear_height(tip_radius, float(dot))
+        if height < needed - 1e-9:
             return (
                 f"contact {k + 1} is {height * 1e3:.3g} mm above the table at the run's pose, "
-                f"lower than the fingertip radius ({tip_radius * 1e3:.3g} mm)"
+                f"lower than its fingertip (radius {tip_radius * 1e3:.3g} mm) needs to clear "
+                f"the table ({needed * 1e3:.3g} mm)"
             )
     return None
 

@@ -181,13 +181,6 @@ def reach_and_approach(hand, plan, pose_values, settings=None):
     return None, tried, None, None
 
 
-def upright(pose: np.ndarray) -> bool:
-    """Whether T_WO keeps the object frame's +z vertical (within 1 deg): then heights above
-    the table are the mesh's own heights above its lowest point, as the planner measures
-    them for the fingertip radius."""
-    return bool(pose[2, 2] > math.cos(math.radians(1.0)))
-
-
 def support_note(scenario: Scenario, run: tuple[int, ...], standing: tuple[int, ...]) -> str:
     """The note that a run rests the object on other faces than ``fcgrasp plan`` would."""
     why = "its most stable resting pose" if scenario.pose is None else "the scenario's pose"
@@ -272,15 +265,6 @@ def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutc
     notes: list[str] = []
     if set(support) != set(standing):
         notes.append(support_note(scenario, support, standing))
-    # The planner measures the fingertip radius above the mesh's lowest point; that is the
-    # table only when the object stands upright. Turned over, the choice checks it instead.
-    tip_radius = hand.tip_radius if upright(pose) else 0.0
-    if not upright(pose):
-        notes.append(
-            f"the run's pose turns the object over: the fingertip radius "
-            f"({hand.tip_radius * 1e3:.3g} mm) is checked against each planned contact's "
-            "height above the table, not by the planner"
-        )
     result["support_faces"] = {"run": list(support), "as_it_stands": list(standing)}
     result["notes"] = notes
 
@@ -292,7 +276,8 @@ def _run(scenario: Scenario, out: str | Path, cache_dir: Path | None) -> RunOutc
 
     planned = plan(
         polyhedron, scenario.mu, top_k=scenario.top_k,
-        security_distance=scenario.security_distance, tip_radius=tip_radius,
+        security_distance=scenario.security_distance, tip_radius=hand.tip_radius,
+        up=pose[2, :3],  # the table's normal in the object frame: heights at the run's pose
     )  # fmt: skip
     plan_doc = {"schema": SCHEMA, **plan_document(planned, scale=scenario.scale)}
     _write(out / "plan.json", plan_doc)

@@ -7,11 +7,13 @@ import os
 
 import numpy as np
 import pytest
+import shapely.geometry
 import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fcgrasp.closure import check_force_closure
+from fcgrasp.contactable import contactable_polyhedron, tip_clear_height
 from fcgrasp.errors import FcgraspWarning, MeshError
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.patches import DEFAULT_PATCH_ANGLE, reduced_mu, surface_contact
@@ -233,7 +235,64 @@ def test_no_contact_lower_than_the_fingertip_radius_above_the_table():
     assert result.grasps[0].points[:, 2].min() >= 0.01 + 0.002 - 1e-9
     low = plan(polyhedron, 0.5, security_distance=0.002, tip_radius=0.03)
     assert not low.grasps
-    assert "lower than the fingertip radius (30 mm) above the table" in low.reason
+    assert "too low above the table for the fingertip (radius 30 mm)" in low.reason
+
+
+@pytest.mark.parametrize(
+    ("outward_up", "spread", "height"),
+    [
+        (0.0, 0.0, 0.01),  # a wall: the radius
+        (-1.0, 0.0, 0.02),  # under an overhang: the diameter
+        (1.0, 0.0, 0.0),  # a face turned up
+        (math.cos(math.radians(45)), 0.0, 0.01 * (1 - math.sqrt(0.5))),
+        (0.0, math.radians(10), 0.01 * (1 + math.sin(math.radians(10)))),
+        (-1.0, math.radians(10), 0.02),  # never more than the diameter
+    ],
+)
+def test_the_height_a_fingertip_needs_to_clear_the_table_by_hand(outward_up, spread, height):
+    assert tip_clear_height(0.01, outward_up, spread) == pytest.approx(height, abs=1e-12)
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    corners=st.lists(
+        st.tuples(*[st.floats(-0.05, 0.05, allow_nan=False)] * 3), min_size=8, max_size=10
+    ),
+    up=st.tuples(*[st.floats(-1, 1, allow_nan=False)] * 3).filter(lambda v: math.hypot(*v) > 0.5),
+)
+def test_no_fingertip_of_a_planned_contact_meets_the_table(corners, up):
+    # Any convex object, any table normal: the sphere r out along each contact's true
+    # outward normal stays above the plane through the lowest point along up.
+    hull = trimesh.Trimesh(np.array(corners)).convex_hull
+    if hull.volume < 1e-5 or not hull.is_volume:
+        return
+    up = np.array(up) / np.linalg.norm(up)
+    polyhedron = polyhedron_from_arrays(*_arrays(hull))
+    result = plan(polyhedron, 0.8, security_distance=0.002, tip_radius=0.025, up=up)
+    table = float((polyhedron.vertices @ up).min())
+    for grasp in result.grasps:
+        centres = grasp.points - 0.025 * grasp.normals  # inward normals
+        assert (centres @ up - 0.025 >= table - 1e-9).all()
+
+
+def test_an_overhanging_face_keeps_only_its_part_high_enough_for_the_fingertip():
+    # A prism whose trapezoid section widens from 4 cm at z = 0 to 8 cm at z = 2 cm: its
+    # two slanted sides overhang at 45 deg, so a 1 cm fingertip needs
+    # 1 cm (1 + sin 45 deg) = 17.07 mm; a wall needs 1 cm.
+    section = [(-0.02, 0.0), (0.02, 0.0), (0.04, 0.02), (-0.04, 0.02)]
+    prism = trimesh.creation.extrude_polygon(shapely.geometry.Polygon(section), 0.06)
+    prism.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [1, 0, 0]))
+    polyhedron = polyhedron_from_arrays(*_arrays(prism))
+    assert np.ptp(polyhedron.vertices[:, 2]) == pytest.approx(0.02)
+    contactable = contactable_polyhedron(polyhedron, 0.0, 0.01)
+    slanted = [f for f in contactable.faces if abs(abs(f.normal[0]) - math.sqrt(0.5)) < 1e-9]
+    assert len(slanted) == 2
+    for face in slanted:
+        assert face.vertices[:, 2].min() == pytest.approx(0.01 * (1 + math.sqrt(0.5)))
+    walls = [f for f in contactable.faces if abs(abs(f.normal[1]) - 1) < 1e-9]
+    assert len(walls) == 2
+    for face in walls:
+        assert face.vertices[:, 2].min() == pytest.approx(0.01)
 
 
 def test_random_urdfs_objects_plan_with_grasps_verified_on_the_true_mesh():

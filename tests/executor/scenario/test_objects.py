@@ -170,41 +170,49 @@ class Planned(Exception):
 
 
 @pytest.mark.parametrize(
-    ("pose", "upright"), [("auto", True), ([0, 0, 0.05, 0, 1.5707963267948966, 0], False)]
+    ("pose", "up"), [("auto", [0, 0, 1]), ([0, 0, 0.05, 0, 1.5707963267948966, 0], [-1, 0, 0])]
 )
-def test_the_run_passes_the_hands_fingertip_radius_to_the_planner(
-    tmp_path, monkeypatch, pose, upright
+def test_the_run_passes_the_fingertip_radius_and_its_up_to_the_planner(
+    tmp_path, monkeypatch, pose, up
 ):
     import fcgrasp.planner
     from executor.hand.model import default_hand
     from executor.scenario.run import run_scenario
 
     def plan(polyhedron, mu, **options):
-        raise Planned(options["tip_radius"])
+        raise Planned(options["tip_radius"], options["up"])
 
     monkeypatch.setattr(fcgrasp.planner, "plan", plan)
     pose = json.dumps(pose)
     path = scenario_file(tmp_path, f'mesh = "{(OBJECTS / "box.obj").as_posix()}"\npose = {pose}')
     with pytest.raises(Planned) as planned:
         run_scenario(load_scenario(path), tmp_path / "out")
-    # Turned over, the mesh's heights are not the table's: the choice checks the contacts.
-    tip = default_hand().tip_radius
-    assert planned.value.args == ((tip if upright else 0.0),) and tip == pytest.approx(0.01)
+    # Turned a quarter about y (pitch), world z is the object's -x: heights along it.
+    tip, passed_up = planned.value.args
+    assert tip == default_hand().tip_radius == pytest.approx(0.01)
+    assert passed_up == pytest.approx(up, abs=1e-12)
 
 
-def test_a_contact_lower_than_the_fingertip_radius_above_the_table_is_skipped():
+def test_a_contact_too_low_for_the_fingertip_to_clear_the_table_is_skipped():
     from executor.scenario.choice import low_contact
 
-    grasp = SimpleNamespace(points=np.array([[0, 0, 0.03], [0.05, 0, 0.006], [0, 0.1, 0.02]]))
+    # Inward normals: contact 2 on a wall (needs r), contact 3 under an overhang (needs 2r).
+    grasp = SimpleNamespace(
+        points=np.array([[0, 0, 0.03], [0.05, 0, 0.006], [0, 0.1, 0.015]]),
+        normals=np.array([[0, 0, -1.0], [-1.0, 0, 0], [0, 0, 1.0]]),
+    )
     pose = np.eye(4)
     assert low_contact(grasp, pose, 0.0, 0.005) is None
     reason = low_contact(grasp, pose, 0.0, 0.01)
     assert reason == (
-        "contact 2 is 6 mm above the table at the run's pose, lower than the fingertip "
-        "radius (10 mm)"
+        "contact 2 is 6 mm above the table at the run's pose, lower than its fingertip "
+        "(radius 10 mm) needs to clear the table (10 mm)"
     )
     pose[2, 3] = 0.01  # the object 1 cm higher, its lowest point too: the same heights
     assert low_contact(grasp, pose, 0.01, 0.01) == reason
+    grasp.points[1, 2] = 0.01  # contact 2 now clears; the overhang's 15 mm is short of 20
+    assert "contact 3 is 15 mm above the table" in low_contact(grasp, np.eye(4), 0.0, 0.01)
+    assert "(20 mm)" in low_contact(grasp, np.eye(4), 0.0, 0.01)
 
 
 # --- the next grasp when the forces fail ----------------------------------------------
