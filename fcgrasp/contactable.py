@@ -16,7 +16,6 @@ polygon is clipped), so that §4 places no contact lower.
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -28,13 +27,26 @@ UP = (0.0, 0.0, 1.0)
 """The table's normal for a mesh as it stands (DESIGN.md: z up, the object on z = min z)."""
 
 
-def tip_clear_height(tip_radius: float, outward_up: float, spread: float = 0.0) -> float:
+def tip_clear_height(tip_radius: float, outward_up: float) -> float:
     """The least height above the table of a contact whose fingertip sphere (radius
-    ``tip_radius``) clears the table, on a face whose outward normal n has n · up =
-    ``outward_up``: r (1 − cos(θ + spread)), θ the angle of n from up. ``spread`` (the
-    patch's, radians) covers every true normal within it of n."""
-    angle = math.acos(max(-1.0, min(1.0, outward_up))) + spread
-    return tip_radius * (1.0 - math.cos(min(math.pi, angle)))
+    ``tip_radius``) clears the table, on a surface whose outward normal n has n · up =
+    ``outward_up``: r (1 − n · up)."""
+    return tip_radius * (1.0 - max(-1.0, min(1.0, outward_up)))
+
+
+def face_clear_height(face: Face, up: np.ndarray, tip_radius: float, patch_distance: float):
+    """:func:`tip_clear_height` of a face: for a planar patch or a bent face, of the
+    lowest-turned of its true triangles (a contact is moved onto one of them), plus the
+    height that move may lose (up to ``patch_distance`` along the face's normal)."""
+    if face.spread == 0:
+        return tip_clear_height(tip_radius, -float(face.normal @ up))
+    corners = face.triangles
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    lengths = np.linalg.norm(normals, axis=1)
+    outward_up = (normals[lengths > 0] @ up) / lengths[lengths > 0]  # wound outward
+    lowest = min(float(outward_up.min(initial=1.0)), -float(face.normal @ up))
+    move = patch_distance * abs(float(face.normal @ up))
+    return tip_clear_height(tip_radius, lowest) + move
 
 
 def unit_up(up) -> np.ndarray:
@@ -64,9 +76,8 @@ def contactable_polyhedron(
         check = _convex_face if one_convex else _any_face
         lowest = None
         if tip_radius > 0:
-            clear = tip_clear_height(tip_radius, -float(face.normal @ up), face.spread)
-            patch = polyhedron.patch_distance if face.spread > 0 else 0.0  # the true surface
-            lowest = table + clear + patch
+            clear = face_clear_height(face, up, tip_radius, polyhedron.patch_distance)
+            lowest = table + clear
         reason, clipped = check(face, up, lowest, security_distance, size)
         if reason == "degenerate":
             reasons[face.id] = "has no area (its outline is degenerate)"

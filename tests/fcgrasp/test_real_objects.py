@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fcgrasp.closure import check_force_closure
-from fcgrasp.contactable import contactable_polyhedron, tip_clear_height
+from fcgrasp.contactable import contactable_polyhedron, face_clear_height, tip_clear_height
 from fcgrasp.errors import FcgraspWarning, MeshError
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.patches import DEFAULT_PATCH_ANGLE, reduced_mu, surface_contact
@@ -239,18 +239,37 @@ def test_no_contact_lower_than_the_fingertip_radius_above_the_table():
 
 
 @pytest.mark.parametrize(
-    ("outward_up", "spread", "height"),
+    ("outward_up", "height"),
     [
-        (0.0, 0.0, 0.01),  # a wall: the radius
-        (-1.0, 0.0, 0.02),  # under an overhang: the diameter
-        (1.0, 0.0, 0.0),  # a face turned up
-        (math.cos(math.radians(45)), 0.0, 0.01 * (1 - math.sqrt(0.5))),
-        (0.0, math.radians(10), 0.01 * (1 + math.sin(math.radians(10)))),
-        (-1.0, math.radians(10), 0.02),  # never more than the diameter
+        (0.0, 0.01),  # a wall: the radius
+        (-1.0, 0.02),  # under an overhang: the diameter
+        (1.0, 0.0),  # a face turned up
+        (math.cos(math.radians(45)), 0.01 * (1 - math.sqrt(0.5))),
+        (-math.cos(math.radians(60)), 0.015),
     ],
 )
-def test_the_height_a_fingertip_needs_to_clear_the_table_by_hand(outward_up, spread, height):
-    assert tip_clear_height(0.01, outward_up, spread) == pytest.approx(height, abs=1e-12)
+def test_the_height_a_fingertip_needs_to_clear_the_table_by_hand(outward_up, height):
+    assert tip_clear_height(0.01, outward_up) == pytest.approx(height, abs=1e-12)
+
+
+def test_a_patch_needs_the_height_of_its_lowest_turned_triangle():
+    # A 36-sided prism (axis y), its facets' outward normals at 5 + 10 k deg from +x in
+    # the xz plane, merged into patches of at most 16 deg: the patch of the facets at
+    # -35..-5 deg (normal -20 deg) needs r (1 + sin 35 deg) for its lowest-turned
+    # triangle, plus h sin 20 deg that moving a contact onto its triangle may lose.
+    prism = trimesh.creation.cylinder(radius=0.05, height=0.08, sections=36)
+    prism.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [1, 0, 0]))
+    polyhedron = polyhedron_from_arrays(
+        *_arrays(prism), patch_angle=math.radians(16), patch_distance=0.01
+    )
+    down = math.radians(-20)
+    outward = np.array([math.cos(down), 0.0, math.sin(down)])
+    (patch,) = [f for f in polyhedron.faces if -f.normal @ outward > 1 - 1e-9]
+    assert patch.spread == pytest.approx(math.radians(15)) and len(patch.triangles) == 8
+    needed = face_clear_height(patch, np.array([0, 0, 1.0]), 0.01, 0.001)
+    assert needed == pytest.approx(
+        0.01 * (1 + math.sin(math.radians(35))) + 0.001 * 0.342, abs=1e-6
+    )
 
 
 @settings(max_examples=15, deadline=None)
