@@ -34,19 +34,30 @@ def tip_clear_height(tip_radius: float, outward_up: float) -> float:
     return tip_radius * (1.0 - max(-1.0, min(1.0, outward_up)))
 
 
-def face_clear_height(face: Face, up: np.ndarray, tip_radius: float, patch_distance: float):
-    """:func:`tip_clear_height` of a face: for a planar patch or a bent face, of the
-    lowest-turned of its true triangles (a contact is moved onto one of them), plus the
-    height that move may lose (up to ``patch_distance`` along the face's normal)."""
+def face_clear_height(
+    face: Face, up: np.ndarray, tip_radius: float, patch_distance: float, table: float
+) -> float:
+    """The least height above the table (at ``table`` along ``up``) of a contact on a face
+    whose fingertip clears the table: :func:`tip_clear_height` of its normal.
+
+    A planar patch's contact is moved onto the true triangle under it, which may lower it
+    by up to ``patch_distance`` |n · up| (``move``): the triangles that reach lower than
+    their own normal's height plus that move decide, the highest of those heights plus
+    the move; a patch none of whose triangles reaches that low needs nothing. So a
+    triangle turned down but far above the table does not cut the whole patch.
+    """
     if face.spread == 0:
         return tip_clear_height(tip_radius, -float(face.normal @ up))
     corners = face.triangles
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     lengths = np.linalg.norm(normals, axis=1)
-    outward_up = (normals[lengths > 0] @ up) / lengths[lengths > 0]  # wound outward
-    lowest = min(float(outward_up.min(initial=1.0)), -float(face.normal @ up))
+    real = lengths > 0
+    outward_up = (normals[real] @ up) / lengths[real]  # the triangles are wound outward
+    needs = tip_radius * (1.0 - np.clip(outward_up, -1.0, 1.0))
+    lows = (corners[real] @ up).min(axis=1) - table
     move = patch_distance * abs(float(face.normal @ up))
-    return tip_clear_height(tip_radius, lowest) + move
+    deciding = needs[lows < needs + move]
+    return float(deciding.max()) + move if len(deciding) else 0.0
 
 
 def unit_up(up) -> np.ndarray:
@@ -76,7 +87,7 @@ def contactable_polyhedron(
         check = _convex_face if one_convex else _any_face
         lowest = None
         if tip_radius > 0:
-            clear = face_clear_height(face, up, tip_radius, polyhedron.patch_distance)
+            clear = face_clear_height(face, up, tip_radius, polyhedron.patch_distance, table)
             lowest = table + clear
         reason, clipped = check(face, up, lowest, security_distance, size)
         if reason == "degenerate":

@@ -252,24 +252,31 @@ def test_the_height_a_fingertip_needs_to_clear_the_table_by_hand(outward_up, hei
     assert tip_clear_height(0.01, outward_up) == pytest.approx(height, abs=1e-12)
 
 
-def test_a_patch_needs_the_height_of_its_lowest_turned_triangle():
-    # A 36-sided prism (axis y), its facets' outward normals at 5 + 10 k deg from +x in
-    # the xz plane, merged into patches of at most 16 deg: the patch of the facets at
-    # -35..-5 deg (normal -20 deg) needs r (1 + sin 35 deg) for its lowest-turned
-    # triangle, plus h sin 20 deg that moving a contact onto its triangle may lose.
+def test_a_patch_needs_the_height_of_its_lowest_turned_triangle_that_reaches_that_low():
+    # A 36-sided prism (axis y, radius r = 5 cm), its corners at 10 k deg and its facets'
+    # outward normals at 5 + 10 k deg from +x in the xz plane, merged into patches of at
+    # most 16 deg; a 1 cm fingertip, h = 1 mm.
     prism = trimesh.creation.cylinder(radius=0.05, height=0.08, sections=36)
     prism.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [1, 0, 0]))
     polyhedron = polyhedron_from_arrays(
         *_arrays(prism), patch_angle=math.radians(16), patch_distance=0.01
     )
-    down = math.radians(-20)
-    outward = np.array([math.cos(down), 0.0, math.sin(down)])
-    (patch,) = [f for f in polyhedron.faces if -f.normal @ outward > 1 - 1e-9]
-    assert patch.spread == pytest.approx(math.radians(15)) and len(patch.triangles) == 8
-    needed = face_clear_height(patch, np.array([0, 0, 1.0]), 0.01, 0.001)
-    assert needed == pytest.approx(
-        0.01 * (1 + math.sin(math.radians(35))) + 0.001 * 0.342, abs=1e-6
-    )
+    up, table = np.array([0, 0, 1.0]), float(polyhedron.vertices[:, 2].min())
+
+    def patch(degrees):
+        outward = np.array([math.cos(math.radians(degrees)), 0.0, math.sin(math.radians(degrees))])
+        (face,) = [f for f in polyhedron.faces if -f.normal @ outward > 1 - 1e-9]
+        assert face.spread == pytest.approx(math.radians(15)) and len(face.triangles) == 8
+        return face
+
+    # Facets at -85..-55 deg: the -85 deg one reaches the lowest corner and needs
+    # 1 cm (1 + sin 85 deg), plus h sin 70 deg that moving a contact onto it may lose.
+    needed = face_clear_height(patch(-70), up, 0.01, 0.001, table)
+    sin = lambda d: math.sin(math.radians(d))  # noqa: E731
+    assert needed == pytest.approx(0.01 * (1 + sin(85)) + 0.001 * sin(70))
+    # Facets at -35..-5 deg: the lowest, at -35 deg, starts r (1 - sin 40 deg) = 17.9 mm
+    # up, above the 1 cm (1 + sin 35 deg) + h sin 20 deg = 16.1 mm it needs: nothing cut.
+    assert face_clear_height(patch(-20), up, 0.01, 0.001, table) == 0.0
 
 
 @settings(max_examples=15, deadline=None)
