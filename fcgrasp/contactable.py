@@ -34,30 +34,29 @@ def tip_clear_height(tip_radius: float, outward_up: float) -> float:
     return tip_radius * (1.0 - max(-1.0, min(1.0, outward_up)))
 
 
-def face_clear_height(
+def patch_levels(
     face: Face, up: np.ndarray, tip_radius: float, patch_distance: float, table: float
-) -> float:
-    """The least height above the table (at ``table`` along ``up``) of a contact on a face
-    whose fingertip clears the table: :func:`tip_clear_height` of its normal.
+) -> np.ndarray | None:
+    """Per true triangle of a planar patch (or a bent face), the least height along ``up``
+    of a contact on the patch's plane whose fingertip clears the table, or None when no
+    triangle needs one (NaN: that triangle needs none).
 
-    A planar patch's contact is moved onto the true triangle under it, which may lower it
-    by up to ``patch_distance`` |n · up| (``move``): the triangles that reach lower than
-    their own normal's height plus that move decide, the highest of those heights plus
-    the move; a patch none of whose triangles reaches that low needs nothing. So a
-    triangle turned down but far above the table does not cut the whole patch.
+    §4's contact moves onto the true triangle t under it, by up to ``patch_distance``
+    along the patch normal n, which may lower it by h |n · up|: it clears when its point
+    on the plane is at least :func:`tip_clear_height` of t's normal plus that loss above
+    the table. A triangle all of whose points are that high already needs nothing, so a
+    triangle turned down but far above the table cuts nothing.
     """
-    if face.spread == 0:
-        return tip_clear_height(tip_radius, -float(face.normal @ up))
     corners = face.triangles
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     lengths = np.linalg.norm(normals, axis=1)
-    real = lengths > 0
-    outward_up = (normals[real] @ up) / lengths[real]  # the triangles are wound outward
-    needs = tip_radius * (1.0 - np.clip(outward_up, -1.0, 1.0))
-    lows = (corners[real] @ up).min(axis=1) - table
+    outward_up = (normals @ up) / np.where(lengths > 0, lengths, 1.0)  # wound outward
     move = patch_distance * abs(float(face.normal @ up))
-    deciding = needs[lows < needs + move]
-    return float(deciding.max()) + move if len(deciding) else 0.0
+    levels = table + tip_radius * (1.0 - np.clip(outward_up, -1.0, 1.0)) + move
+    reaching = (corners @ up).min(axis=1) < levels - move
+    if not reaching.any():
+        return None
+    return np.where(reaching, levels, np.nan)
 
 
 def unit_up(up) -> np.ndarray:
@@ -86,10 +85,15 @@ def contactable_polyhedron(
         one_convex = not face.holes and len(face.convex_pieces) == 1 and len(face.vertices) >= 3
         check = _convex_face if one_convex else _any_face
         lowest = None
-        if tip_radius > 0:
-            clear = face_clear_height(face, up, tip_radius, polyhedron.patch_distance, table)
-            lowest = table + clear
-        reason, clipped = check(face, up, lowest, security_distance, size)
+        if tip_radius > 0 and face.spread == 0:
+            lowest = table + tip_clear_height(tip_radius, -float(face.normal @ up))
+        levels = None
+        if tip_radius > 0 and face.spread > 0:
+            levels = patch_levels(face, up, tip_radius, polyhedron.patch_distance, table)
+        if levels is None:
+            reason, clipped = check(face, up, lowest, security_distance, size)
+        else:
+            reason, clipped = _patch_face(face, up, levels, security_distance, size)
         if reason == "degenerate":
             reasons[face.id] = "has no area (its outline is degenerate)"
         elif reason == "low":
@@ -151,6 +155,34 @@ def _any_face(
     if lowest is not None and region.area < face.area * (1 - 1e-9):
         return None, _clipped(face, region)
     return None, None
+
+
+def _patch_face(
+    face: Face, up: np.ndarray, levels: np.ndarray, security_distance: float, size: float
+) -> Check:
+    """:data:`Check` of a patch whose true triangles need the heights ``levels``
+    (:func:`patch_levels`): the union of each triangle's part (in the patch's frame) high
+    enough for it."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    region = _region(face)
+    if region.is_empty:
+        return "degenerate", None
+    parts = []
+    for corners, level in zip(face.triangles, levels, strict=True):
+        part = Polygon(face.to_2d(corners))
+        if not part.is_valid or part.area == 0:
+            continue
+        parts.append(part if np.isnan(level) else part.intersection(_above(face, up, level, size)))
+    region = region.intersection(shapely.union_all(parts))
+    if region.is_empty or region.area <= 1e-12 * size * size:
+        return "low", None
+    if region.buffer(-security_distance).is_empty:
+        return "narrow", None
+    if region.area >= face.area * (1 - 1e-9):
+        return None, None
+    return None, _clipped(face, region)
 
 
 def _region(face: Face):

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fcgrasp.closure import check_force_closure
-from fcgrasp.contactable import contactable_polyhedron, face_clear_height, tip_clear_height
+from fcgrasp.contactable import contactable_polyhedron, tip_clear_height
 from fcgrasp.errors import FcgraspWarning, MeshError
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.patches import DEFAULT_PATCH_ANGLE, reduced_mu, surface_contact
@@ -252,31 +252,55 @@ def test_the_height_a_fingertip_needs_to_clear_the_table_by_hand(outward_up, hei
     assert tip_clear_height(0.01, outward_up) == pytest.approx(height, abs=1e-12)
 
 
-def test_a_patch_needs_the_height_of_its_lowest_turned_triangle_that_reaches_that_low():
-    # A 36-sided prism (axis y, radius r = 5 cm), its corners at 10 k deg and its facets'
-    # outward normals at 5 + 10 k deg from +x in the xz plane, merged into patches of at
-    # most 16 deg; a 1 cm fingertip, h = 1 mm.
+def _faceted_prism():
+    """A 36-sided prism (axis y, radius 5 cm) lying on an edge, its facets' outward
+    normals at 5 + 10 k deg from +x in the xz plane, merged into patches of at most
+    16 deg with h = 1 cm."""
     prism = trimesh.creation.cylinder(radius=0.05, height=0.08, sections=36)
     prism.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [1, 0, 0]))
-    polyhedron = polyhedron_from_arrays(
+    return polyhedron_from_arrays(
         *_arrays(prism), patch_angle=math.radians(16), patch_distance=0.01
     )
-    up, table = np.array([0, 0, 1.0]), float(polyhedron.vertices[:, 2].min())
 
-    def patch(degrees):
-        outward = np.array([math.cos(math.radians(degrees)), 0.0, math.sin(math.radians(degrees))])
-        (face,) = [f for f in polyhedron.faces if -f.normal @ outward > 1 - 1e-9]
-        assert face.spread == pytest.approx(math.radians(15)) and len(face.triangles) == 8
-        return face
 
-    # Facets at -85..-55 deg: the -85 deg one reaches the lowest corner and needs
-    # 1 cm (1 + sin 85 deg), plus h sin 70 deg that moving a contact onto it may lose.
-    needed = face_clear_height(patch(-70), up, 0.01, 0.001, table)
-    sin = lambda d: math.sin(math.radians(d))  # noqa: E731
-    assert needed == pytest.approx(0.01 * (1 + sin(85)) + 0.001 * sin(70))
-    # Facets at -35..-5 deg: the lowest, at -35 deg, starts r (1 - sin 40 deg) = 17.9 mm
-    # up, above the 1 cm (1 + sin 35 deg) + h sin 20 deg = 16.1 mm it needs: nothing cut.
-    assert face_clear_height(patch(-20), up, 0.01, 0.001, table) == 0.0
+def _patch(polyhedron, degrees):
+    """The id of the patch whose outward normal is ``degrees`` from +x in the xz plane."""
+    outward = np.array([math.cos(math.radians(degrees)), 0.0, math.sin(math.radians(degrees))])
+    (face,) = [f for f in polyhedron.faces if -f.normal @ outward > 1 - 1e-9]
+    assert face.spread == pytest.approx(math.radians(15)) and len(face.triangles) == 8
+    return face.id
+
+
+def test_patches_far_from_the_table_stay_whole_and_those_low_down_are_dropped():
+    polyhedron = _faceted_prism()
+    contactable = contactable_polyhedron(polyhedron, 0.002, 0.01)
+    # Facets at 15..45 deg, 50 mm and more above the lowest edge: nothing is cut.
+    top = _patch(polyhedron, 30)
+    assert contactable.faces[top] is polyhedron.faces[top]
+    # Facets at -85..-55 deg lie at most r (1 - sin 50 deg) = 11.7 mm up, each needs
+    # 1 cm (1 + sin 55 deg) = 18.2 mm or more: a fingertip there meets the table.
+    assert "too low" in contactable.uncontactable[_patch(polyhedron, -70)]
+
+
+@settings(max_examples=10, deadline=None)
+@given(tilt=st.floats(0.0, 0.6), azimuth=st.floats(0.0, 2 * math.pi))
+def test_every_point_left_on_a_cut_patch_clears_the_table_on_its_true_triangle(tilt, azimuth):
+    polyhedron = _faceted_prism()
+    up = np.array([math.sin(tilt) * math.cos(azimuth), math.sin(tilt) * math.sin(azimuth)])
+    up = np.append(up, math.cos(tilt))
+    contactable = contactable_polyhedron(polyhedron, 0.0, 0.01, up)
+    table = float((polyhedron.vertices @ up).min())
+    rng = np.random.default_rng(0)
+    cut = [f for f in contactable.faces if f is not polyhedron.faces[f.id] and f.spread > 0]
+    for face in cut:
+        outline = shapely.geometry.Polygon(face.to_2d(face.vertices))
+        low, high = np.array(outline.bounds[:2]), np.array(outline.bounds[2:])
+        samples = low + rng.random((400, 2)) * (high - low)
+        inside = [q for q in samples if outline.contains(shapely.geometry.Point(q))]
+        for point in face.to_3d(np.array(inside)):
+            true_point, normal = surface_contact(polyhedron.faces[face.id].triangles, face.normal,
+                                                 point)  # fmt: skip
+            assert (true_point - 0.01 * normal) @ up - 0.01 >= table - 1e-9
 
 
 @settings(max_examples=15, deadline=None)
