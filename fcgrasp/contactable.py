@@ -175,7 +175,10 @@ def _patch_face(
         if not part.is_valid or part.area == 0:
             continue
         parts.append(part if np.isnan(level) else part.intersection(_above(face, up, level, size)))
-    region = region.intersection(shapely.union_all(parts))
+    # The parts of two triangles cut at different heights share a piece of edge whose
+    # ends float rounding moves apart: snapped to 1e-9 of the size, they join (unsnapped,
+    # random_urdfs 023's largest patch fell into hairline-separated halves).
+    region = region.intersection(shapely.union_all(parts, grid_size=1e-9 * size))
     if region.is_empty or region.area <= 1e-12 * size * size:
         return "low", None
     if region.buffer(-security_distance).is_empty:
