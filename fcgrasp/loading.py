@@ -19,6 +19,7 @@ import trimesh
 from fcgrasp.errors import FcgraspWarning, InputError, MeshError
 from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_patch_faces, group_faces
 from fcgrasp.limits import real_number
+from fcgrasp.outlines import without_slits
 from fcgrasp.patches import (
     AUTO_PATCH_FACES,
     DEFAULT_PATCH_ANGLE,
@@ -28,6 +29,7 @@ from fcgrasp.patches import (
 from fcgrasp.pieces import join_pieces
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.support import table_support_faces
+from fcgrasp.tolerances import TIE, object_diameter
 from fcgrasp.urdf import read_urdf
 
 FORMATS = ("stl", "obj", "ply", "off")
@@ -196,14 +198,15 @@ def polyhedron_from_arrays(
     if triangles.min() < 0 or triangles.max() >= len(vertices):
         raise MeshError(f"{source}: a triangle refers to a vertex that does not exist")
 
-    size = float(np.ptp(vertices, axis=0).max())
-    if size == 0:
+    extent = float(np.ptp(vertices, axis=0).max())  # the range check's, as the user reads it
+    if extent == 0:
         raise MeshError(f"{source}: all vertices coincide (the mesh has zero size)")
-    if not SIZE_RANGE[0] <= size <= SIZE_RANGE[1]:
+    if not SIZE_RANGE[0] <= extent <= SIZE_RANGE[1]:
         raise MeshError(
-            f"{source}: the mesh is {size:.3g} m across; expected {SIZE_RANGE[0]:g} to "
+            f"{source}: the mesh is {extent:.3g} m across; expected {SIZE_RANGE[0]:g} to "
             f"{SIZE_RANGE[1]:g} m (is the scale right?)"
         )
+    size = object_diameter(vertices)  # the tolerances' scale, the same however it is turned
 
     mesh = trimesh.Trimesh(vertices, triangles, process=False, validate=False)
     before = len(mesh.vertices)
@@ -225,9 +228,8 @@ def polyhedron_from_arrays(
     if patch_angle is None:
         patch_angle = DEFAULT_PATCH_ANGLE if labels.max() + 1 > AUTO_PATCH_FACES else 0.0
     patch_labels = merge_patches(mesh, labels, patch_angle, distance)
-    faces = tuple(
-        _without_degenerate_holes(f) for f in build_patch_faces(mesh, labels, patch_labels)
-    )
+    tie = TIE * size
+    faces = tuple(without_slits(f, tie) for f in build_patch_faces(mesh, labels, patch_labels))
     _warn_bent_faces(faces, labels, patch_labels, mesh, source, size, angle_tolerance)
     vertices = np.array(mesh.vertices)
     return Polyhedron(
@@ -243,12 +245,6 @@ def polyhedron_from_arrays(
         patch_distance=distance,
         pieces=pieces,
     )
-
-
-def _without_degenerate_holes(face):
-    """The face without holes of fewer than 3 corners (slivers a union leaves in a wall)."""
-    holes = tuple(hole for hole in face.holes if len(hole) >= 3)
-    return face if len(holes) == len(face.holes) else dataclasses.replace(face, holes=holes)
 
 
 def _patch_distance(patch_distance, size: float) -> float:
@@ -359,7 +355,7 @@ def _orient(mesh: trimesh.Trimesh, source: str) -> None:
         )
     with np.errstate(divide="ignore", invalid="ignore"):  # trimesh divides by a zero volume
         volume = float(mesh.volume)
-    size = float(np.ptp(mesh.vertices, axis=0).max())
+    size = object_diameter(mesh.vertices)
     if abs(volume) <= 1e-9 * size**3:
         raise MeshError(f"{source}: the mesh has zero volume")
     if volume < 0:

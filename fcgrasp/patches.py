@@ -30,6 +30,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from fcgrasp.tolerances import object_diameter
+
 if TYPE_CHECKING:
     import trimesh
 
@@ -91,7 +93,7 @@ def spread(normals: np.ndarray, patch_normal: np.ndarray) -> float:
 
 def is_sliver(mesh: trimesh.Trimesh) -> np.ndarray:
     """Triangles lower than :data:`SLIVER` of the mesh's size over their longest edge."""
-    size = float(np.ptp(mesh.vertices, axis=0).max())
+    size = object_diameter(mesh.vertices)
     corners = np.asarray(mesh.triangles)
     longest = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2).max(axis=1)
     return 2 * np.asarray(mesh.area_faces) <= SLIVER * size * longest

@@ -17,6 +17,7 @@ import numpy as np
 
 from fcgrasp.convex_partition import convex_partition
 from fcgrasp.errors import InputError, MeshError
+from fcgrasp.tolerances import object_diameter
 
 if TYPE_CHECKING:  # trimesh and scipy are imported where used: planning needs neither
     import trimesh
@@ -159,7 +160,7 @@ class Polyhedron:
         """
         hull = self.convex_hull
         offsets = np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
-        size = float(np.linalg.norm(np.ptp(self.vertices, axis=0)))
+        size = object_diameter(self.vertices)
         return bool(np.all(hull.face_normals @ np.asarray(point, float) <= offsets + 1e-9 * size))
 
     @cached_property

@@ -18,7 +18,7 @@ from fcgrasp import double_parallel, orientation, position
 from fcgrasp.errors import FcgraspWarning, InputError
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
-from fcgrasp.tolerances import TIE, Tolerances
+from fcgrasp.tolerances import TIE, Tolerances, object_diameter
 
 HALF_SPACE_TOLERANCE = TIE
 """A face is in front of a plane when a vertex is this far inside (relative to size): a
@@ -59,12 +59,9 @@ class FaceSet:
 
 
 def object_size(polyhedron: Polyhedron) -> float:
-    """The largest extent of the bounding box (metres): the scale of every tolerance.
-
-    It changes when the object turns (by up to √3), and so do the tolerances; a decision
-    moves with them only for a quantity within a factor √3 of a tolerance, i.e. noise.
-    """
-    return float(np.ptp(polyhedron.vertices, axis=0).max())
+    """The object's diameter (metres, :func:`~fcgrasp.tolerances.object_diameter`): the
+    scale of every tolerance, the same however the object is turned."""
+    return object_diameter(polyhedron.vertices)
 
 
 def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:

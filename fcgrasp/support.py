@@ -12,6 +12,7 @@ from shapely.geometry import Point, Polygon
 
 from fcgrasp.faces import group_faces
 from fcgrasp.polyhedron import Face, Polyhedron
+from fcgrasp.tolerances import object_diameter
 
 TABLE_NORMAL_TOLERANCE = np.radians(0.5)
 """A support face's inward normal is within this angle of +z (radians)."""
@@ -39,7 +40,7 @@ def table_support_faces(
     0.001 rad has no support face by this rule, its bottom by the run's).
     """
     z_min = float(vertices[:, 2].min())
-    exact = 1e-6 * float(np.ptp(vertices, axis=0).max())
+    exact = 1e-6 * object_diameter(vertices)
     support = []
     for face in faces:
         extent = float(np.ptp(face.vertices, axis=0).max())
