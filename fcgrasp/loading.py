@@ -229,7 +229,7 @@ def polyhedron_from_arrays(
         patch_angle = DEFAULT_PATCH_ANGLE if labels.max() + 1 > AUTO_PATCH_FACES else 0.0
     patch_labels = merge_patches(mesh, labels, patch_angle, distance)
     tie = TIE * size
-    faces = tuple(without_slits(f, tie) for f in build_patch_faces(mesh, labels, patch_labels))
+    faces = without_slits(tuple(build_patch_faces(mesh, labels, patch_labels)), tie)
     _warn_bent_faces(faces, labels, patch_labels, mesh, source, size, angle_tolerance)
     vertices = np.array(mesh.vertices)
     return Polyhedron(

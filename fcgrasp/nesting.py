@@ -63,7 +63,8 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances, pe
 
     ``inner`` lies in ``outer`` when the overlap leaves outside it no more than a
     sliver ``tol.tie`` wide along the perimeter of its bounding box (the pieces of each
-    face are disjoint): a border shared exactly moves by float noise. A face seen edge-on (its
+    face are disjoint), and that within ``tol.tie`` of ``outer`` (:func:`_within_tie`): a
+    border shared exactly moves by float noise. A face seen edge-on (its
     projection keeps at most :data:`~fcgrasp.tolerances.TIE` of its area: float
     noise leaves a sliver) is a segment; shapely decides its containment, and one
     along the border of the other projection (within ``tol.tie``) is not inside.
@@ -80,4 +81,20 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances, pe
         for other in outer
         if convex.area(other) > 0
     )
-    return area - overlap <= tol.tie * perimeter
+    outside = area - overlap
+    if outside <= tol.area:
+        return True
+    return outside <= tol.tie * perimeter and _within_tie(inner, outer, tol)
+
+
+def _within_tie(inner, outer, tol: Tolerances) -> bool:
+    """Does ``inner`` lie in ``outer`` grown by ``tol.tie`` (convex pieces, shapely)?
+
+    The area test lets through a sliver up to ``tol.tie`` wide along the whole perimeter,
+    and also a shorter, thicker one of that area (random hull 6 at μ 0.8: 14 mm long and
+    up to 19 µm thick, 9 times the tie; not inside): only a part that lies within the tie
+    of the outer projection is float noise.
+    """
+    grown = shapely.union_all([shapely.Polygon(p) for p in outer if len(p) >= 3]).buffer(tol.tie)
+    region = shapely.union_all([shapely.Polygon(p) for p in inner if len(p) >= 3])
+    return region.difference(grown).area <= tol.area

@@ -21,8 +21,32 @@ import numpy as np
 from fcgrasp.polyhedron import Face
 
 
-def without_slits(face: Face, tie: float) -> Face:
-    """The face with its outline and holes cleaned of zero-width parts (module docstring)."""
+def without_slits(faces: tuple[Face, ...], tie: float) -> tuple[Face, ...]:
+    """The faces, each cleaned of zero-width parts (module docstring).
+
+    One vectorised pass over every ring (in its face's 2-D frame) finds the faces that
+    have any; only those are cleaned corner by corner.
+    """
+    rings = [face.to_2d(ring) for face in faces for ring in (face.vertices, *face.holes)]
+    if not rings:
+        return tuple(faces)
+    owners = np.repeat(np.arange(len(faces)), [1 + len(face.holes) for face in faces])
+    sizes = np.array([len(ring) for ring in rings])
+    ends = np.cumsum(sizes)
+    starts = ends - sizes
+    ring_of = np.repeat(np.arange(len(rings)), sizes)
+    index = np.arange(len(ring_of))
+    previous = np.where(index == starts[ring_of], ends[ring_of] - 1, index - 1)
+    following = np.where(index == ends[ring_of] - 1, starts[ring_of], index + 1)
+    flags = _zero_width(np.concatenate(rings), previous, following, tie)
+    cleaned = list(faces)
+    for face in np.unique(owners[ring_of[flags]]).tolist():
+        cleaned[face] = _face_without_slits(faces[face], tie)
+    return tuple(cleaned)
+
+
+def _face_without_slits(face: Face, tie: float) -> Face:
+    """The face with its outline and holes cleaned of zero-width parts."""
     outer = _kept_corners(face.to_2d(face.vertices), tie)
     holes = [hole[_kept_corners(face.to_2d(hole), tie)] for hole in face.holes]
     holes = tuple(hole for hole in holes if len(hole) >= 3)
@@ -34,22 +58,25 @@ def without_slits(face: Face, tie: float) -> Face:
 
 def _kept_corners(ring: np.ndarray, tie: float) -> np.ndarray:
     """Indices of the corners of a closed 2-D ring (no repeated first corner) to keep."""
-    if not _zero_width(ring, tie).any():
-        return np.arange(len(ring))
     kept = list(range(len(ring)))
     while len(kept) >= 3:
-        flags = _zero_width(ring[kept], tie)
+        count = len(kept)
+        flags = _zero_width(ring[kept], np.arange(-1, count - 1) % count,
+                            np.arange(1, count + 1) % count, tie)  # fmt: skip
         if not flags.any():
             break
         del kept[int(np.argmax(flags))]  # one at a time: each removal changes its neighbours
     return np.array(kept, dtype=int)
 
 
-def _zero_width(ring: np.ndarray, tie: float) -> np.ndarray:
+def _zero_width(points: np.ndarray, previous: np.ndarray, following: np.ndarray, tie: float):
     """Corners within ``tie`` of the previous one, or where the ring turns back with its
-    two edges closer than ``tie`` (the height of the corner's triangle over its longer edge)."""
-    before = ring - np.roll(ring, 1, axis=0)
-    after = np.roll(ring, -1, axis=0) - ring
+    two edges closer than ``tie`` (the height of the corner's triangle over its longer edge).
+
+    ``previous`` and ``following``: each corner's neighbours' indices in ``points`` (2-D).
+    """
+    before = points - points[previous]
+    after = points[following] - points
     length_before = np.hypot(before[:, 0], before[:, 1])
     length_after = np.hypot(after[:, 0], after[:, 1])
     turn = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]

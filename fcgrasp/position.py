@@ -261,12 +261,25 @@ def _line_heights(pieces, map_l: FaceMap, point, direction, map_s: FaceMap, tol:
     along = (-g[1] / np.sqrt(norm2), g[0] / np.sqrt(norm2))
     ends = []
     for piece in pieces:
-        span = convex.chord(piece, foot, along)
+        span = _chord(piece, foot, along, tol)
         if span is not None:
             ends += [(foot[0] + t * along[0], foot[1] + t * along[1]) for t in span]
     if not ends:
         return None
     return _extent([ends], map_s, Y_AXIS)
+
+
+def _chord(piece, foot, along, tol: Tolerances):
+    """:func:`convex.chord` of a piece, which is a point (within ``tol.tie`` of the line or
+    missing it) when every edge is below rounding: chord's (-inf, inf) then meant nothing
+    (a face part seen edge-on from two sides, on a float32 prism)."""
+    span = convex.chord(piece, foot, along)
+    if span is None or (math.isfinite(span[0]) and math.isfinite(span[1])):
+        return span
+    offset = (piece[0][0] - foot[0], piece[0][1] - foot[1])
+    t = offset[0] * along[0] + offset[1] * along[1]
+    miss = abs(offset[0] * along[1] - offset[1] * along[0])
+    return (t, t) if miss <= tol.tie else None
 
 
 def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerances):
