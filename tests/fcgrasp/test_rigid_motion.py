@@ -11,8 +11,9 @@ Face ids: the loader numbers a face by its first triangle in the file, and an ST
 keeps the triangle order, so the moved solid's ids are the original's; the test
 checks that (by the moved centroids) rather than assuming it. The URDF objects'
 faces are planar patches merged from a tessellation, and that merge (upstream of
-the planner) is not invariant under a motion: for those, the loaded model itself
-is moved, with float32 coordinates, and keeps its faces and ids.
+the planner) depends on the tessellation, which a motion through float32 changes: for
+those, the loaded model itself is moved, with float32 coordinates, and keeps its faces
+and ids.
 """
 
 from __future__ import annotations
@@ -36,9 +37,9 @@ from fcgrasp.planner import plan
 from fcgrasp.polyhedron import Polyhedron
 
 MUS = (0.3, 0.5, 0.8)
-URDF_OBJECTS = (3, 5, 6, 8, 9, 14, 15, 16, 20, 22, 23, 29)
-"""pybullet_data random_urdfs objects that plan the same (of 000-029, all but 0, 2, 7, 10
-and 21, docs/reliability.md) and plan in under 2 s each, so the test stays short."""
+URDF_OBJECTS = tuple(range(20))
+"""pybullet_data random_urdfs 000-019 (issue 19's 20 objects; 000-039 all plan the same), each
+loaded and planned twice, about 0.1-4.5 s an object."""
 
 
 def _outline(rng: np.random.Generator, sides: int) -> np.ndarray:
