@@ -24,10 +24,10 @@ from fcgrasp.polyhedron import Face
 def without_slits(faces: tuple[Face, ...], tie: float) -> tuple[Face, ...]:
     """The faces, each cleaned of zero-width parts (module docstring).
 
-    One vectorised pass over every ring (in its face's 2-D frame) finds the faces that
-    have any; only those are cleaned corner by corner.
+    One vectorised pass over every ring (in its face's plane) finds the faces that have
+    any; only those are cleaned corner by corner.
     """
-    rings = [face.to_2d(ring) for face in faces for ring in (face.vertices, *face.holes)]
+    rings = [ring for face in faces for ring in (face.vertices, *face.holes)]
     if not rings:
         return tuple(faces)
     owners = np.repeat(np.arange(len(faces)), [1 + len(face.holes) for face in faces])
@@ -38,7 +38,15 @@ def without_slits(faces: tuple[Face, ...], tie: float) -> tuple[Face, ...]:
     index = np.arange(len(ring_of))
     previous = np.where(index == starts[ring_of], ends[ring_of] - 1, index - 1)
     following = np.where(index == ends[ring_of] - 1, starts[ring_of], index + 1)
-    flags = _zero_width(np.concatenate(rings), previous, following, tie)
+    face_of = owners[ring_of]
+    normals = np.array([face.normal for face in faces])
+    u = np.cross(np.eye(3)[np.argmin(np.abs(normals), axis=1)], normals)  # any in-plane axes
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    v = np.cross(normals, u)
+    points = np.concatenate(rings)
+    planar = np.column_stack([np.einsum("ij,ij->i", points, u[face_of]),
+                              np.einsum("ij,ij->i", points, v[face_of])])  # fmt: skip
+    flags = _zero_width(planar, previous, following, tie)
     cleaned = list(faces)
     for face in np.unique(owners[ring_of[flags]]).tolist():
         cleaned[face] = _face_without_slits(faces[face], tie)

@@ -44,7 +44,8 @@ into patches, and one of fewer keeps its exact faces: the approximation costs fr
 (μ' < μ), which a few-face polyhedron, cheap to plan exactly, need not pay."""
 
 DEFAULT_PATCH_FLATNESS = 1e-2
-"""h as a fraction of the object's size: how far a patch's corners may lie off its plane."""
+"""h as a fraction of the object's size (its diameter, :func:`fcgrasp.tolerances.object_diameter`,
+so that h does not change as the object turns): how far a patch's corners may lie off its plane."""
 
 SLIVER = 1e-6
 """A triangle lower than this (of the size) over its longest edge has no reliable normal."""
