@@ -248,7 +248,7 @@ def polyhedron_from_arrays(
 
 
 def _patch_distance(patch_distance, size: float) -> float:
-    """h in metres: the given one, else :data:`DEFAULT_PATCH_FLATNESS` of the size (the diameter)."""
+    """h in metres: the given one, else :data:`DEFAULT_PATCH_FLATNESS` of the diameter."""
     if patch_distance is None:
         return DEFAULT_PATCH_FLATNESS * size
     patch_distance = real_number(patch_distance, "patch distance")
