@@ -30,6 +30,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from fcgrasp.tolerances import object_diameter
+
 if TYPE_CHECKING:
     import trimesh
 
@@ -42,7 +44,8 @@ into patches, and one of fewer keeps its exact faces: the approximation costs fr
 (μ' < μ), which a few-face polyhedron, cheap to plan exactly, need not pay."""
 
 DEFAULT_PATCH_FLATNESS = 1e-2
-"""h as a fraction of the object's size: how far a patch's corners may lie off its plane."""
+"""h as a fraction of the object's size (its diameter, :func:`fcgrasp.tolerances.object_diameter`,
+so that h does not change as the object turns): how far a patch's corners may lie off its plane."""
 
 SLIVER = 1e-6
 """A triangle lower than this (of the size) over its longest edge has no reliable normal."""
@@ -91,7 +94,7 @@ def spread(normals: np.ndarray, patch_normal: np.ndarray) -> float:
 
 def is_sliver(mesh: trimesh.Trimesh) -> np.ndarray:
     """Triangles lower than :data:`SLIVER` of the mesh's size over their longest edge."""
-    size = float(np.ptp(mesh.vertices, axis=0).max())
+    size = object_diameter(mesh.vertices)
     corners = np.asarray(mesh.triangles)
     longest = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2).max(axis=1)
     return 2 * np.asarray(mesh.area_faces) <= SLIVER * size * longest
