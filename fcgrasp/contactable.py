@@ -22,6 +22,7 @@ import numpy as np
 from fcgrasp import convex
 from fcgrasp.errors import InputError
 from fcgrasp.polyhedron import Face, Polyhedron
+from fcgrasp.tolerances import object_diameter
 
 UP = (0.0, 0.0, 1.0)
 """The table's normal for a mesh as it stands (DESIGN.md: z up, the object on z = min z)."""
@@ -75,7 +76,7 @@ def contactable_polyhedron(
     too low for the fingertip clipped to the part high enough."""
     up = unit_up(up)
     table = float((polyhedron.vertices @ up).min())
-    size = float(np.ptp(polyhedron.vertices, axis=0).max())
+    size = object_diameter(polyhedron.vertices)  # the planner's size, however it turns
     support = set(polyhedron.support_faces)
     faces = list(polyhedron.faces)
     reasons: dict[int, str] = {}
