@@ -82,8 +82,7 @@ class HandBody:
         import pybullet as p
 
         states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
-        positions, velocities = np.array([s[:2] for s in states]).T
-        return positions, velocities
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
     def pinocchio_q(self, positions: np.ndarray | None = None) -> np.ndarray:
         """The Pinocchio configuration (free flyer at the palm frame + finger joints).

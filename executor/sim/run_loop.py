@@ -16,6 +16,11 @@ Phases (docs/execution.md):
    on the object's centre of mass, world frame) start at times counted from
    the start of this phase.
 
+A run whose grasp at the end of the squeeze is not the planned one stops there
+(:func:`executor.sim.verdict.decided_at_squeeze`): that verdict is final, so lift
+and hold are not simulated (result.json then has no lift and hold phases, and the
+fingers' hold force and slip are null).
+
 Held or dropped: :mod:`executor.sim.verdict`; the settings, the grasp and the
 result: :mod:`executor.sim.types`.
 """
@@ -52,7 +57,13 @@ from executor.sim.types import (
     disturbance_steps,
     steps_of,
 )
-from executor.sim.verdict import Peaks, relative, tips_in_object, verdict
+from executor.sim.verdict import (
+    Peaks,
+    decided_at_squeeze,
+    relative,
+    tips_in_object,
+    verdict,
+)
 
 PHASES = ("settle", "close", "squeeze", "lift", "hold")
 CONTACTS_EVERY = 10
@@ -107,6 +118,7 @@ class _Run:
         self.planned_world = forces_world
         self.tau_ff = hand_torques(hand, grasp.q, forces_world, points_world).torques
         self.limits = np.array([hand.effort_limits()[n] for n in hand.joint_names])
+        self.negative_limits = -self.limits
         self.data = hand.model.createData()
         self.kp, self.kd = finger_gains(
             hand, grasp.q, grasp.forces, settings.bandwidth, settings.damping_ratio
@@ -169,8 +181,10 @@ class _Run:
         positions, velocities = self.hand_body.state()
         q_pin = self.hand_body.pinocchio_q(positions)
         tau = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
-        tau += scale * self.tau_ff + self.kp @ (self.q_fingers - positions) - self.kd @ velocities
-        tau = np.clip(tau, -self.limits, self.limits)
+        feedforward = self.tau_ff if scale == 1.0 else scale * self.tau_ff  # 1.0 x: the same
+        tau += feedforward + self.kp @ (self.q_fingers - positions) - self.kd @ velocities
+        # np.clip's result, without its dispatch (a tenth of this method's time)
+        tau = np.minimum(np.maximum(tau, self.negative_limits), self.limits)
         self.last_torques = tau
         self.p.setJointMotorControlArray(
             self.hand_body.body, self.hand_body.joints, self.p.TORQUE_CONTROL,
@@ -224,7 +238,8 @@ def simulate(
     out_dir: str | Path | None = None,
     cache_dir: str | Path | None = None,
 ) -> SimResult:
-    """Run the five phases; write log.jsonl, PyBullet logs and grasp.png into ``out_dir``."""
+    """Run the five phases (three when the squeeze already decides: the module docstring);
+    write log.jsonl, PyBullet logs and grasp.png into ``out_dir``."""
     settings = SimSettings() if settings is None else settings
     cache = Path(cache_dir) if cache_dir is not None else Path.home() / ".cache" / "fcgrasp"
     started = time.perf_counter()
@@ -282,6 +297,8 @@ def simulate(
             samples[f"{phase}_in_hand"], samples[f"{phase}_pose"] = in_hand1, world1
             samples[f"{phase}_tips"] = tips_in_object(hand, run.hand_body.pinocchio_q(), world1)
             walls[phase] = time.perf_counter() - wall
+            if phase == "squeeze" and decided_at_squeeze(run.record(), samples):
+                break  # not the planned grasp: lift and hold cannot change the verdict
         if out_dir is not None:
             render_picture(run.client, Path(out_dir) / "grasp.png", run.object_pose()[:3, 3])
         result = verdict(run.record(), samples, peaks)
@@ -289,6 +306,9 @@ def simulate(
         run.close()
     result.phases, result.phase_wall_times = phases, walls
     result.disturbances = peaks.disturbances(settings.disturbances)
+    if "hold" not in phases:  # stopped after the squeeze: no disturbance ever acted
+        for entry in result.disturbances:
+            entry.update(max_relative_to_hand=None, max_relative_to_hand_deg=None)
     result.steps, result.simulated_time = run.step_count, run.time
     result.wall_time = time.perf_counter() - started
     result.settings = {

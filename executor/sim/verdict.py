@@ -162,6 +162,15 @@ def where_it_ended(run: RunRecord, end_pose: np.ndarray, rest_pose: np.ndarray) 
     return f"it moved in the hand: it ended off the table, lowest point {lowest * 1e3:.1f} mm up"
 
 
+def decided_at_squeeze(run: RunRecord, samples: dict) -> bool:
+    """Whether the verdict is known at the end of the squeeze: the grasp is not the planned
+    one (:func:`placement_reason`), which the lift and the hold cannot change. The run
+    then stops there (a third of the random_urdfs runs, docs/performance.md)."""
+    placed = placement(run.grasp, samples["squeeze_pose"], samples["squeeze_tips"],
+                       run.tip_radius)  # fmt: skip
+    return placement_reason(placed) is not None
+
+
 def verdict(run: RunRecord, samples: dict, peaks: Peaks) -> SimResult:
     """Held: the grasp at the end of the squeeze is the planned one (:func:`placement_reason`)
     and the object stayed within the limits of its squeeze-end pose in the hand all
@@ -178,16 +187,19 @@ def verdict(run: RunRecord, samples: dict, peaks: Peaks) -> SimResult:
             f"{HELD_DISTANCE * 1e3:g} mm, {math.degrees(HELD_ANGLE):g} deg); {ended}"
         )
     held = reason is None
-    slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
+    lifted = "hold_tips" in samples  # else the run stopped after the squeeze
+    slip = None
+    if lifted:
+        slip = np.linalg.norm(samples["hold_tips"] - samples["squeeze_tips"], axis=1)
     rotation = run.grasp.pose[:3, :3]
     fingers = [
         {
             "finger": i + 1,
             "planned_force": run.planned_world[i],
             "measured_force_squeeze": samples["squeeze"][i],
-            "measured_force_hold": samples["hold"][i],
+            "measured_force_hold": samples["hold"][i] if lifted else None,
             "planned_normal": float(run.planned_world[i] @ (rotation @ run.grasp.normals[i])),
-            "slip": float(slip[i]),
+            "slip": float(slip[i]) if lifted else None,
         }
         for i in range(3)
     ]

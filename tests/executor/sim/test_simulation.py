@@ -75,6 +75,8 @@ def test_planned_forces_hold_the_box_and_the_run_is_deterministic(box_grasp):
     first = simulate(hand, grasp, SHORT)
     second = simulate(hand, grasp, SHORT)
     assert first.held, first.reason
+    assert list(first.phases) == ["settle", "close", "squeeze", "lift", "hold"]
+    assert all(finger["slip"] is not None for finger in first.fingers)
     assert first.phases["hold"]["object_xyz_end"] == pytest.approx(
         second.phases["hold"]["object_xyz_end"], abs=1e-12
     )
@@ -109,6 +111,12 @@ def test_fingertips_off_their_planned_contacts_are_not_the_planned_grasp(box_gra
         result.reason,
     ), result.reason
     assert result.placement["moved_before_lift"] < 0.001
+    # That verdict is known at the squeeze's end: the run stops there, lift and hold unrun.
+    assert list(result.phases) == ["settle", "close", "squeeze"]
+    assert result.simulated_time == pytest.approx(
+        SHORT.settle_time + SHORT.close_time + SHORT.squeeze_time
+    )
+    assert all(f["measured_force_hold"] is None and f["slip"] is None for f in result.fingers)
 
 
 def test_an_object_that_moved_before_the_lift_is_not_the_planned_grasp():
