@@ -7,11 +7,13 @@ import os
 
 import numpy as np
 import pytest
+import shapely.geometry
 import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fcgrasp.closure import check_force_closure
+from fcgrasp.contactable import contactable_polyhedron, face_clear_height, tip_clear_height
 from fcgrasp.errors import FcgraspWarning, MeshError
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.patches import DEFAULT_PATCH_ANGLE, reduced_mu, surface_contact
@@ -129,6 +131,27 @@ def test_pieces_sharing_vertices_with_other_triangulations_are_a_clear_error():
         polyhedron_from_arrays(*_arrays(_two_cubes(0.0)))
 
 
+def test_convex_pieces_are_kept_for_the_simulator_and_their_hulls_are_the_solid():
+    joined = polyhedron_from_arrays(*_arrays(_two_cubes(1e-6)))
+    assert len(joined.convex_parts) == 2
+    for part, x_min in zip(sorted(joined.convex_parts, key=lambda v: v[:, 0].min()),
+                           (-0.025, 0.025 + 1e-6), strict=True):  # fmt: skip
+        assert len(part) == 8  # the cube's own corners, not the grown ones
+        assert part[:, 0].min() == pytest.approx(x_min, abs=1e-12)
+        assert np.ptp(part, axis=0) == pytest.approx([0.05] * 3, abs=1e-12)
+
+
+def test_a_concave_piece_keeps_no_parts():
+    # An L of two boxes as one piece (concave), touching a cube: the simulator must
+    # decompose the solid itself.
+    ell = trimesh.creation.box(extents=(0.06, 0.02, 0.02)).union(
+        trimesh.creation.box(extents=(0.02, 0.02, 0.06)).apply_translation([-0.02, 0, 0.02])
+    )
+    cube = trimesh.creation.box(extents=(0.02, 0.02, 0.02)).apply_translation([0.04 + 1e-6, 0, 0])
+    joined = polyhedron_from_arrays(*_arrays(trimesh.util.concatenate([ell, cube])))
+    assert joined.pieces == 2 and joined.convex_parts == ()
+
+
 def test_pieces_apart_are_an_error_naming_the_gap():
     with pytest.raises(MeshError, match=r"2 pieces that do not join .* lie 1 mm from the others"):
         polyhedron_from_arrays(*_arrays(_two_cubes(0.001)))
@@ -212,7 +235,83 @@ def test_no_contact_lower_than_the_fingertip_radius_above_the_table():
     assert result.grasps[0].points[:, 2].min() >= 0.01 + 0.002 - 1e-9
     low = plan(polyhedron, 0.5, security_distance=0.002, tip_radius=0.03)
     assert not low.grasps
-    assert "lower than the fingertip radius (30 mm) above the table" in low.reason
+    assert "too low above the table for the fingertip (radius 30 mm)" in low.reason
+
+
+@pytest.mark.parametrize(
+    ("outward_up", "height"),
+    [
+        (0.0, 0.01),  # a wall: the radius
+        (-1.0, 0.02),  # under an overhang: the diameter
+        (1.0, 0.0),  # a face turned up
+        (math.cos(math.radians(45)), 0.01 * (1 - math.sqrt(0.5))),
+        (-math.cos(math.radians(60)), 0.015),
+    ],
+)
+def test_the_height_a_fingertip_needs_to_clear_the_table_by_hand(outward_up, height):
+    assert tip_clear_height(0.01, outward_up) == pytest.approx(height, abs=1e-12)
+
+
+def test_a_patch_needs_the_height_of_its_lowest_turned_triangle():
+    # A 36-sided prism (axis y), its facets' outward normals at 5 + 10 k deg from +x in
+    # the xz plane, merged into patches of at most 16 deg: the patch of the facets at
+    # -35..-5 deg (normal -20 deg) needs r (1 + sin 35 deg) for its lowest-turned
+    # triangle, plus h sin 20 deg that moving a contact onto its triangle may lose.
+    prism = trimesh.creation.cylinder(radius=0.05, height=0.08, sections=36)
+    prism.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [1, 0, 0]))
+    polyhedron = polyhedron_from_arrays(
+        *_arrays(prism), patch_angle=math.radians(16), patch_distance=0.01
+    )
+    down = math.radians(-20)
+    outward = np.array([math.cos(down), 0.0, math.sin(down)])
+    (patch,) = [f for f in polyhedron.faces if -f.normal @ outward > 1 - 1e-9]
+    assert patch.spread == pytest.approx(math.radians(15)) and len(patch.triangles) == 8
+    needed = face_clear_height(patch, np.array([0, 0, 1.0]), 0.01, 0.001)
+    assert needed == pytest.approx(
+        0.01 * (1 + math.sin(math.radians(35))) + 0.001 * 0.342, abs=1e-6
+    )
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    corners=st.lists(
+        st.tuples(*[st.floats(-0.05, 0.05, allow_nan=False)] * 3), min_size=8, max_size=10
+    ),
+    up=st.tuples(*[st.floats(-1, 1, allow_nan=False)] * 3).filter(lambda v: math.hypot(*v) > 0.5),
+)
+def test_no_fingertip_of_a_planned_contact_meets_the_table(corners, up):
+    # Any convex object, any table normal: the sphere r out along each contact's true
+    # outward normal stays above the plane through the lowest point along up.
+    hull = trimesh.Trimesh(np.array(corners)).convex_hull
+    if hull.volume < 1e-5 or not hull.is_volume:
+        return
+    up = np.array(up) / np.linalg.norm(up)
+    polyhedron = polyhedron_from_arrays(*_arrays(hull))
+    result = plan(polyhedron, 0.8, security_distance=0.002, tip_radius=0.025, up=up)
+    table = float((polyhedron.vertices @ up).min())
+    for grasp in result.grasps:
+        centres = grasp.points - 0.025 * grasp.normals  # inward normals
+        assert (centres @ up - 0.025 >= table - 1e-9).all()
+
+
+def test_an_overhanging_face_keeps_only_its_part_high_enough_for_the_fingertip():
+    # A prism whose trapezoid section widens from 4 cm at z = 0 to 8 cm at z = 2 cm: its
+    # two slanted sides overhang at 45 deg, so a 1 cm fingertip needs
+    # 1 cm (1 + sin 45 deg) = 17.07 mm; a wall needs 1 cm.
+    section = [(-0.02, 0.0), (0.02, 0.0), (0.04, 0.02), (-0.04, 0.02)]
+    prism = trimesh.creation.extrude_polygon(shapely.geometry.Polygon(section), 0.06)
+    prism.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [1, 0, 0]))
+    polyhedron = polyhedron_from_arrays(*_arrays(prism))
+    assert np.ptp(polyhedron.vertices[:, 2]) == pytest.approx(0.02)
+    contactable = contactable_polyhedron(polyhedron, 0.0, 0.01)
+    slanted = [f for f in contactable.faces if abs(abs(f.normal[0]) - math.sqrt(0.5)) < 1e-9]
+    assert len(slanted) == 2
+    for face in slanted:
+        assert face.vertices[:, 2].min() == pytest.approx(0.01 * (1 + math.sqrt(0.5)))
+    walls = [f for f in contactable.faces if abs(abs(f.normal[1]) - 1) < 1e-9]
+    assert len(walls) == 2
+    for face in walls:
+        assert face.vertices[:, 2].min() == pytest.approx(0.01)
 
 
 def test_random_urdfs_objects_plan_with_grasps_verified_on_the_true_mesh():
