@@ -21,7 +21,8 @@ Rules (stated in docs/hand.md):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from itertools import combinations
 
 import coal
@@ -68,11 +69,24 @@ class Collision:
 
 @dataclass(eq=False)
 class Scene:
-    """The object's world-frame mesh (for coal and the inside test) above the table z = 0."""
+    """The object's world-frame mesh (for coal and the inside test) above the table z = 0,
+    and its axis-aligned bounding box (``lower``, ``upper``)."""
 
     vertices: np.ndarray
     triangles: np.ndarray
     bvh: coal.BVHModelOBBRSS
+    lower: np.ndarray = field(init=False, repr=False)
+    upper: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.lower, self.upper = self.vertices.min(axis=0), self.vertices.max(axis=0)
+
+    def box_distance(self, points: np.ndarray) -> np.ndarray:
+        """Each point's distance to the bounding box (0 inside it): a lower bound on its
+        distance to the object, which lies in the box."""
+        points = np.asarray(points, dtype=float)
+        outside = np.maximum(self.lower - points, 0.0) + np.maximum(points - self.upper, 0.0)
+        return np.linalg.norm(outside, axis=-1)
 
     @classmethod
     def from_mesh(cls, vertices: np.ndarray, triangles: np.ndarray) -> Scene:
@@ -86,9 +100,23 @@ class Scene:
         return cls(vertices, triangles, bvh)
 
     def contains(self, points: np.ndarray) -> np.ndarray:
-        """Inside test by the generalised winding number (exact for closed meshes)."""
+        """Inside test by the generalised winding number (exact for closed meshes).
+
+        Only the points in the bounding box are tested: outside it (so outside the convex
+        hull) the mesh lies in a half-space of the point, whose solid angle is at most 2π,
+        a winding number of at most 1/2, never inside. Each tested point's number is the
+        same as when all are tested (one row of the same arrays).
+        """
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        inside = np.zeros(len(points), dtype=bool)
+        boxed = np.flatnonzero(self.box_distance(points) == 0.0)
+        if len(boxed):
+            inside[boxed] = self._winding_inside(points[boxed])
+        return inside
+
+    def _winding_inside(self, points: np.ndarray) -> np.ndarray:
         corners = self.vertices[self.triangles]  # (m, 3, 3)
-        rel = corners[None, :, :, :] - np.asarray(points, dtype=float)[:, None, None, :]
+        rel = corners[None, :, :, :] - points[:, None, None, :]
         a, b, c = rel[:, :, 0], rel[:, :, 1], rel[:, :, 2]
         la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
         numerator = np.einsum("pti,pti->pt", a, np.cross(b, c))
@@ -147,12 +175,29 @@ def placements(hand: Hand, data: pin.Data) -> list[pin.SE3]:
     return out
 
 
+def bounding_radius(geometry) -> float:
+    """The radius of the smallest sphere about a box's, cylinder's or sphere's centre that
+    holds it."""
+    if isinstance(geometry, coal.Sphere):
+        return float(geometry.radius)
+    if isinstance(geometry, coal.Box):
+        return float(np.linalg.norm(geometry.halfSide))
+    if isinstance(geometry, coal.Cylinder):
+        return float(math.hypot(geometry.radius, geometry.halfLength))
+    raise TypeError(f"unsupported collision shape {type(geometry).__name__}")
+
+
 def object_distances(
-    hand: Hand, data: pin.Data, scene: Scene, geometries: list[int] | None = None
+    hand: Hand,
+    data: pin.Data,
+    scene: Scene,
+    geometries: list[int] | None = None,
+    poses: list[pin.SE3] | None = None,
 ) -> list[ObjectDistance]:
-    """Signed distances (negative: penetration) of hand shapes to the object's surface."""
+    """Signed distances (negative: penetration) of hand shapes to the object's surface;
+    ``poses``: :func:`placements` when the caller has them."""
     objects = hand.collision_model.geometryObjects
-    poses = placements(hand, data)
+    poses = placements(hand, data) if poses is None else poses
     indices = range(len(objects)) if geometries is None else geometries
     request, result = coal.DistanceRequest(), coal.DistanceResult()
     out = []
@@ -205,7 +250,7 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
             found.append(Collision(body_name(hand, k), "table", low, margin))
     if scene is not None:
         inside = scene.contains(np.array([pose.translation for pose in poses]))
-        for item in object_distances(hand, data, scene):
+        for item in object_distances(hand, data, scene, poses=poses):
             kind = shape_kind(hand, item.geometry)
             allowed = -TIP_PENETRATION if kind == "tip" else OBJECT_MARGIN
             distance = -abs(item.distance) if inside[item.geometry] else item.distance

@@ -25,8 +25,10 @@ from executor.hand.collision import (
     OBJECT_MARGIN,
     TABLE_MARGIN,
     Scene,
+    bounding_radius,
     object_distances,
     palm_object,
+    placements,
     shape_kind,
 )
 from executor.hand.kinematics import WORLD_ALIGNED, point_jacobian
@@ -35,6 +37,9 @@ from executor.hand.model import PAD_AXIS, Hand
 MAX_CORRECTION = 0.005
 """At most this much (m, or cosine) of a violated inequality is corrected in one step."""
 INACTIVE = 1.0
+FAR_SLACK = 1e-6
+"""m: how much farther than the activation distance a shape's lower bound must be for its
+clearance row to be left inactive without asking coal."""
 """Bound of an inactive row (a zero row): the limits keep a fixed shape for the QP workspace."""
 
 
@@ -144,7 +149,9 @@ class ClearanceLimit(Limit):
     r_k stay above z = c_k, with c_k = r_k + TABLE_MARGIN (just r_k for the
     fingertips, which may touch the table): -J_z dq <= z - c_k. Object: a shape
     within ``activation`` of the object may not approach it below the margin
-    along the witness direction u: -u^T J_p dq <= d - margin (a velocity damper).
+    along the witness direction u: -u^T J_p dq <= d - margin (a velocity damper); a shape
+    whose bounding sphere is beyond ``activation`` of the object's bounding box gets its
+    inactive row without a distance query.
     A violated row asks for at most :data:`MAX_CORRECTION` in one step. Every
     clearance is raised by ``slack``: with the check's own margins the IK ended
     with phalanges on the check's boundary, 0.997 or 1.0001 mm from the object
@@ -159,11 +166,9 @@ class ClearanceLimit(Limit):
         self.activation = activation
         self.slack = slack
         self.table_points = _table_points(hand)
-        self.avoiding = [
-            k
-            for k in range(len(hand.collision_model.geometryObjects))
-            if shape_kind(hand, k) != "tip"
-        ]
+        objects = hand.collision_model.geometryObjects
+        self.avoiding = [k for k in range(len(objects)) if shape_kind(hand, k) != "tip"]
+        self.radii = np.array([bounding_radius(objects[k].geometry) for k in self.avoiding])
 
     def compute_qp_inequalities(self, configuration: Configuration, dt: float):
         data = configuration.data
@@ -174,10 +179,20 @@ class ClearanceLimit(Limit):
             bounds.append(point[2] - clearance - self.slack)
         if self.scene is not None:
             objects = self.hand.collision_model.geometryObjects
-            for item in object_distances(self.hand, data, self.scene, self.avoiding):
-                direction = item.on_hand - item.on_object
-                norm = np.linalg.norm(direction)
-                if item.distance > self.activation or norm < 1e-9:
+            poses = placements(self.hand, data)
+            centres = np.array([poses[k].translation for k in self.avoiding])
+            # A shape whose bounding sphere stays beyond the activation distance of the
+            # object's bounding box is farther than that from the object: its row is
+            # inactive, as coal's distance would make it (FAR_SLACK covers coal's rounding).
+            far = self.scene.box_distance(centres) - self.radii > self.activation + FAR_SLACK
+            near = [k for k, out in zip(self.avoiding, far, strict=True) if not out]
+            distances = iter(object_distances(self.hand, data, self.scene, near, poses))
+            for out in far:
+                item = None if out else next(distances)
+                if item is not None:
+                    direction = item.on_hand - item.on_object
+                    norm = np.linalg.norm(direction)
+                if item is None or item.distance > self.activation or norm < 1e-9:
                     rows.append(np.zeros(configuration.model.nv))
                     bounds.append(INACTIVE)
                     continue

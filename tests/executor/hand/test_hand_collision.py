@@ -169,3 +169,49 @@ def test_distances_are_printed_with_the_digits_that_tell_them_from_their_limit()
         np.zeros((1, 16)), np.array([0.003, 0.003, -1e-12]), 0, ("free", "free", "collision"), 0.002
     )
     assert approach.reason == "no clear approach: finger 3 retracts only 0.0 mm (collision) < 2 mm"
+
+
+def _scene_of(mesh) -> hand_collision.Scene:
+    return hand_collision.Scene.from_mesh(mesh.vertices, mesh.faces)
+
+
+def test_the_inside_test_skips_only_points_outside_the_bounding_box() -> None:
+    import trimesh
+
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=0.05)
+    mesh.apply_translation([0.01, -0.02, 0.05])
+    scene = _scene_of(mesh)
+    points = np.random.default_rng(3).uniform(-0.08, 0.12, size=(400, 3))
+    inside = scene.contains(points)
+    assert np.array_equal(inside, scene._winding_inside(points))  # every point tested
+    assert np.array_equal(inside, mesh.contains(points))
+    assert 0 < inside.sum() < len(points)
+
+
+def test_the_bounding_box_distance_is_a_lower_bound_of_the_distance_to_the_object() -> None:
+    import trimesh
+
+    mesh = trimesh.creation.box((0.04, 0.06, 0.08))
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(0.5, [1, 2, 3]))
+    scene = _scene_of(mesh)
+    points = np.random.default_rng(4).uniform(-0.15, 0.15, size=(300, 3))
+    true = np.abs(trimesh.proximity.signed_distance(mesh, points))
+    bound = scene.box_distance(points)
+    assert np.all(bound <= true + 1e-12)
+    assert np.all(bound[mesh.contains(points)] == 0.0)
+
+
+@pytest.mark.parametrize("shape", ["box", "cylinder", "sphere"])
+def test_a_shape_lies_inside_its_bounding_sphere(shape: str) -> None:
+    geometry = {
+        "box": coal.Box(0.1, 0.08, 0.02),
+        "cylinder": coal.Cylinder(0.009, 0.055),
+        "sphere": coal.Sphere(0.01),
+    }[shape]
+    radius = hand_collision.bounding_radius(geometry)
+    probe = coal.Sphere(1e-9)
+    for direction in np.random.default_rng(5).normal(size=(50, 3)):
+        direction /= np.linalg.norm(direction)
+        at = coal.Transform3s(np.eye(3), direction * (radius + 1e-6))
+        request, result = coal.DistanceRequest(), coal.DistanceResult()
+        assert coal.distance(geometry, coal.Transform3s(), probe, at, request, result) > 0

@@ -157,3 +157,32 @@ def test_the_l_extrusion_grasp_whose_fallback_step_failed_gets_an_answer():
     attempt = result.attempts[0]
     assert attempt.qp_failures > 0 and not attempt.converged
     assert attempt.iterations < IKOptions().max_iterations
+
+
+def test_clearance_rows_skip_only_shapes_that_are_far_from_the_object(hand, cube, monkeypatch):
+    # Along the IK from the fitted start: the rows left inactive without a distance query
+    # (bounding sphere beyond the activation distance of the object's box) are the rows
+    # that the query of every shape gives.
+    import pink
+
+    from executor.hand.kinematics import update
+    from executor.reaching.ik import start_poses
+    from executor.reaching.ik_terms import ClearanceLimit
+
+    limit = ClearanceLimit(hand, cube, slack=2e-4)
+    targets = _targets(hand)
+    skipped = 0
+    for wrist in start_poses(hand, targets, 5):
+        q = hand.configuration(wrist)
+        configuration = pink.Configuration(hand.model, update(hand, q), q)
+        rows, bounds = limit.compute_qp_inequalities(configuration, 1.0)
+        centres = np.array(
+            [configuration.data.oMi[o.parentJoint].act(o.placement).translation
+             for o in hand.collision_model.geometryObjects]
+        )[limit.avoiding]  # fmt: skip
+        skipped += int(np.sum(cube.box_distance(centres) - limit.radii > limit.activation))
+        with monkeypatch.context() as patch:
+            patch.setattr(cube, "box_distance", lambda points: np.zeros(len(points)))
+            every_rows, every_bounds = limit.compute_qp_inequalities(configuration, 1.0)
+        assert np.array_equal(rows, every_rows) and np.array_equal(bounds, every_bounds)
+    assert 0 < skipped < 5 * len(limit.avoiding)  # some shapes skipped, some queried
