@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from itertools import combinations
 
 import coal
@@ -36,6 +37,10 @@ TABLE_MARGIN = 0.001
 TIP_PENETRATION = 0.0005
 SELF_MARGIN = 0.0
 FORCED_SLACK = 1e-9
+FAR_SLACK = 1e-6
+"""m: how much farther than a clearance a shape's lower bound on its distance to the object
+(:meth:`Scene.box_distance` less :func:`bounding_radius`) must be for that clearance to be
+taken as kept without asking coal (covers coal's rounding)."""
 """How much deeper than a rule's threshold (m) a violation must be to be :func:`forced_collisions`'s
 (rounding of the targets and of coal's distances)."""
 
@@ -175,6 +180,20 @@ def placements(hand: Hand, data: pin.Data) -> list[pin.SE3]:
     return out
 
 
+@lru_cache(maxsize=8)
+def object_rules(hand: Hand) -> tuple[np.ndarray, np.ndarray]:
+    """Per collision geometry: its :func:`bounding_radius` and the least distance (m) to the
+    object its rule allows (−:data:`TIP_PENETRATION` for a fingertip, else
+    :data:`OBJECT_MARGIN`). Read once per hand (a Hand hashes by identity)."""
+    objects = hand.collision_model.geometryObjects
+    radii = np.array([bounding_radius(obj.geometry) for obj in objects])
+    allowed = np.array(
+        [-TIP_PENETRATION if shape_kind(hand, k) == "tip" else OBJECT_MARGIN
+         for k in range(len(objects))]
+    )  # fmt: skip
+    return radii, allowed
+
+
 def bounding_radius(geometry) -> float:
     """The radius of the smallest sphere about a box's, cylinder's or sphere's centre that
     holds it."""
@@ -249,10 +268,14 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
         if low < margin - 1e-12:
             found.append(Collision(body_name(hand, k), "table", low, margin))
     if scene is not None:
-        inside = scene.contains(np.array([pose.translation for pose in poses]))
-        for item in object_distances(hand, data, scene, poses=poses):
-            kind = shape_kind(hand, item.geometry)
-            allowed = -TIP_PENETRATION if kind == "tip" else OBJECT_MARGIN
+        centres = np.array([pose.translation for pose in poses])
+        inside = scene.contains(centres)
+        radii, allowed_of = object_rules(hand)
+        # A shape whose lower bound on its distance clears its rule is outside the box, so
+        # outside the object, and farther than the rule asks: no collision, no coal query.
+        near = np.flatnonzero(scene.box_distance(centres) - radii <= allowed_of + FAR_SLACK)
+        for item in object_distances(hand, data, scene, near.tolist(), poses):
+            allowed = float(allowed_of[item.geometry])
             distance = -abs(item.distance) if inside[item.geometry] else item.distance
             if distance < allowed:
                 found.append(Collision(body_name(hand, item.geometry), "object", distance, allowed))

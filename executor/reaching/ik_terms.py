@@ -22,11 +22,12 @@ from pink.limits import Limit
 from pink.tasks import Task
 
 from executor.hand.collision import (
+    FAR_SLACK,
     OBJECT_MARGIN,
     TABLE_MARGIN,
     Scene,
-    bounding_radius,
     object_distances,
+    object_rules,
     palm_object,
     placements,
     shape_kind,
@@ -37,9 +38,6 @@ from executor.hand.model import PAD_AXIS, Hand
 MAX_CORRECTION = 0.005
 """At most this much (m, or cosine) of a violated inequality is corrected in one step."""
 INACTIVE = 1.0
-FAR_SLACK = 1e-6
-"""m: how much farther than the activation distance a shape's lower bound must be for its
-clearance row to be left inactive without asking coal."""
 """Bound of an inactive row (a zero row): the limits keep a fixed shape for the QP workspace."""
 
 
@@ -168,7 +166,7 @@ class ClearanceLimit(Limit):
         self.table_points = _table_points(hand)
         objects = hand.collision_model.geometryObjects
         self.avoiding = [k for k in range(len(objects)) if shape_kind(hand, k) != "tip"]
-        self.radii = np.array([bounding_radius(objects[k].geometry) for k in self.avoiding])
+        self.radii = object_rules(hand)[0][self.avoiding]
 
     def compute_qp_inequalities(self, configuration: Configuration, dt: float):
         data = configuration.data

@@ -186,3 +186,25 @@ def test_clearance_rows_skip_only_shapes_that_are_far_from_the_object(hand, cube
             every_rows, every_bounds = limit.compute_qp_inequalities(configuration, 1.0)
         assert np.array_equal(rows, every_rows) and np.array_equal(bounds, every_bounds)
     assert 0 < skipped < 5 * len(limit.avoiding)  # some shapes skipped, some queried
+
+
+def test_collision_checks_skip_only_shapes_that_keep_their_rule(hand, cube, monkeypatch):
+    # Configurations about the IK starts, some colliding: the collisions found with the
+    # bounding-box shortcut are those found by asking coal for every shape.
+    from executor.hand.collision import find_collisions
+    from executor.hand.kinematics import update
+    from executor.reaching.ik import start_poses
+
+    rng = np.random.default_rng(6)
+    found_some = 0
+    for wrist in start_poses(hand, _targets(hand), 5):
+        for _ in range(6):
+            joints = rng.uniform(hand.lower, hand.upper)
+            data = update(hand, np.concatenate([hand.configuration(wrist)[:7], joints]))
+            fast = find_collisions(hand, data, cube)
+            with monkeypatch.context() as patch:
+                patch.setattr(cube, "box_distance", lambda points: np.zeros(len(points)))
+                every = find_collisions(hand, data, cube)
+            assert fast == every
+            found_some += any(c.other == "object" for c in fast)
+    assert found_some > 0
