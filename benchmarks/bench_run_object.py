@@ -145,7 +145,7 @@ def main() -> None:
         cpu = [t["cpu"] for t in timings]
         line = [name]
         for stage in STAGES:
-            ran = [t[stage] for t in timings if stage in t]
+            ran = [t[stage] for t in timings if ("simulate" if stage == "body" else stage) in t]
             line.append(f"{stats(ran)} ({len(ran)})" if ran else "-")
         sim = [t["simulate"] - t["body"] for t in timings if "simulate" in t]
         line += [stats(sim) if sim else "-", f"{stats(cpu)}", f"{sum(cpu):.0f}",
