@@ -2,7 +2,7 @@
 
 Each fingertip sphere must touch its contact P_i from outside, so its centre goes
 to c_i = P_i - r n_i (n_i the inward normal). The solver is pink's differential
-IK on the Pinocchio model, a QP per step (qpsolvers, OSQP):
+IK on the Pinocchio model, a QP per step (daqp, executor/reaching/ik_qp.py):
 
     minimise  sum_i |J_i dq + (p_i - c_i)|^2              fingertip positions
               + w_pad^2 |J_d dq + (d - n)|^2               pads face the contacts
@@ -219,7 +219,7 @@ def solve_from(
             try:
                 step = _step(configuration, tasks, damping, limits, solvers, False)
             except StepQPError:
-                break  # OSQP solved neither QP: this start ends here, not converged
+                break  # neither QP solved: this start ends here, not converged
         configuration.integrate_inplace(step, 1.0)
         current = fingertips_from_data(hand, configuration.data).centres
         moved = float(np.linalg.norm(current - previous, axis=1).max())

@@ -102,12 +102,12 @@ def test_step_qp_matches_the_constrained_minimiser():
     h = np.full(8, bound)
     qp = StepQP(4, 8)
     x = qp.solve(P, c, G, h)
-    assert np.all(G @ x <= h + 1e-6) and qp.osqp_calls == 1
+    assert np.all(G @ x <= h + 1e-6) and qp.solver_calls == 1
     # KKT by brute force: no feasible random point is better.
     cost = lambda y: 0.5 * y @ P @ y + c @ y  # noqa: E731
     samples = rng.uniform(-bound, bound, size=(2000, 4))
     assert cost(x) <= min(cost(s) for s in samples) + 1e-6
-    # An inactive box is solved without OSQP, exactly.
+    # An inactive box is solved without the solver, exactly.
     y = qp.solve(P, c, G, np.full(8, 10 * np.abs(free).max()))
     np.testing.assert_allclose(y, free)
     assert qp.shortcuts == 1
@@ -120,11 +120,11 @@ def test_wrist_of_identity_configuration_round_trips(hand):
     assert hand.joint_values(q)["f1_prox"] == 0.4
 
 
-def test_a_step_osqp_solves_neither_with_nor_without_clearance_ends_the_start(
+def test_a_step_the_solver_solves_neither_with_nor_without_clearance_ends_the_start(
     hand, cube, monkeypatch
 ):
     def fail(self, P, c, G, h):
-        raise StepQPError("OSQP: maximum iterations reached")
+        raise StepQPError("daqp: exit flag -1")
 
     monkeypatch.setattr(StepQP, "solve", fail)
     targets = _targets(hand)
@@ -136,8 +136,10 @@ def test_a_step_osqp_solves_neither_with_nor_without_clearance_ends_the_start(
 
 def test_the_l_extrusion_grasp_whose_fallback_step_failed_gets_an_answer():
     """The StepQPError of the fallback step (no clearance rows) left the IK: reach exited 2,
-    "bad input", on this valid plan (the L extrusion at 0.6 scale, moved on the table). Its
-    first start now ends early, unconverged, at that step."""
+    "bad input", on this valid plan (the L extrusion at 0.6 scale, moved on the table).
+    OSQP failed both steps there (out of iterations); daqp solves every step, and the IK
+    converges to a fingertip 1.27 mm into the object: an answer, unreachable. The failure
+    path itself: ``test_a_step_the_solver_solves_neither_with_nor_without_clearance_...``."""
     from test_reach_plans import plan_document
 
     from executor.plans.reader import parse_plan
@@ -155,8 +157,9 @@ def test_the_l_extrusion_grasp_whose_fallback_step_failed_gets_an_answer():
     )
     result = solve_grasp_ik(hand, targets, scene, IKOptions(starts=1))
     attempt = result.attempts[0]
-    assert attempt.qp_failures > 0 and not attempt.converged
-    assert attempt.iterations < IKOptions().max_iterations
+    assert attempt.qp_failures == 0 and attempt.converged
+    assert not attempt.feasible(result.options)
+    assert [(c.body, c.other) for c in attempt.collisions] == [("f2_tip", "object")]
 
 
 def test_clearance_rows_skip_only_shapes_that_are_far_from_the_object(hand, cube, monkeypatch):
