@@ -42,6 +42,7 @@ sys.path.insert(0, sys.argv[1])
 warnings.simplefilter("ignore")
 import executor.scenario.run as run
 import executor.sim.run_loop as run_loop
+from executor.json_output import to_jsonable
 from executor.scenario.batch_jobs import make_jobs, object_scenario
 from fcgrasp.errors import FcgraspError
 
@@ -67,9 +68,9 @@ for line in sys.stdin:
         result = {"held": False, "stage": "input", "reason": str(error)}
     except Exception as error:
         result = {"held": False, "stage": "error", "reason": f"{type(error).__name__}: {error}"}
-    result = json.loads(json.dumps(result, default=str))
+    result = to_jsonable(result)  # as result.json has it
     timing = dict(result.get("timing", {}), body=body[0], cpu=time.process_time() - started)
-    print(json.dumps({"result": result, "timing": timing}), flush=True)
+    print(json.dumps({"result": result, "timing": timing}, default=str), flush=True)
 """
 
 
