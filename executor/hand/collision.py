@@ -21,7 +21,9 @@ Rules (stated in docs/hand.md):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
 from itertools import combinations
 
 import coal
@@ -35,6 +37,10 @@ TABLE_MARGIN = 0.001
 TIP_PENETRATION = 0.0005
 SELF_MARGIN = 0.0
 FORCED_SLACK = 1e-9
+FAR_SLACK = 1e-6
+"""m: how much farther than a clearance a shape's lower bound on its distance to the object
+(:meth:`Scene.box_distance` less :func:`bounding_radius`) must be for that clearance to be
+taken as kept without asking coal (covers coal's rounding)."""
 """How much deeper than a rule's threshold (m) a violation must be to be :func:`forced_collisions`'s
 (rounding of the targets and of coal's distances)."""
 
@@ -68,11 +74,24 @@ class Collision:
 
 @dataclass(eq=False)
 class Scene:
-    """The object's world-frame mesh (for coal and the inside test) above the table z = 0."""
+    """The object's world-frame mesh (for coal and the inside test) above the table z = 0,
+    and its axis-aligned bounding box (``lower``, ``upper``)."""
 
     vertices: np.ndarray
     triangles: np.ndarray
     bvh: coal.BVHModelOBBRSS
+    lower: np.ndarray = field(init=False, repr=False)
+    upper: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.lower, self.upper = self.vertices.min(axis=0), self.vertices.max(axis=0)
+
+    def box_distance(self, points: np.ndarray) -> np.ndarray:
+        """Each point's distance to the bounding box (0 inside it): a lower bound on its
+        distance to the object, which lies in the box."""
+        points = np.asarray(points, dtype=float)
+        outside = np.maximum(self.lower - points, 0.0) + np.maximum(points - self.upper, 0.0)
+        return np.linalg.norm(outside, axis=-1)
 
     @classmethod
     def from_mesh(cls, vertices: np.ndarray, triangles: np.ndarray) -> Scene:
@@ -86,9 +105,23 @@ class Scene:
         return cls(vertices, triangles, bvh)
 
     def contains(self, points: np.ndarray) -> np.ndarray:
-        """Inside test by the generalised winding number (exact for closed meshes)."""
+        """Inside test by the generalised winding number (exact for closed meshes).
+
+        Only the points in the bounding box are tested: outside it (so outside the convex
+        hull) the mesh lies in a half-space of the point, whose solid angle is at most 2π,
+        a winding number of at most 1/2, never inside. Each tested point's number is the
+        same as when all are tested (one row of the same arrays).
+        """
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        inside = np.zeros(len(points), dtype=bool)
+        boxed = np.flatnonzero(self.box_distance(points) == 0.0)
+        if len(boxed):
+            inside[boxed] = self._winding_inside(points[boxed])
+        return inside
+
+    def _winding_inside(self, points: np.ndarray) -> np.ndarray:
         corners = self.vertices[self.triangles]  # (m, 3, 3)
-        rel = corners[None, :, :, :] - np.asarray(points, dtype=float)[:, None, None, :]
+        rel = corners[None, :, :, :] - points[:, None, None, :]
         a, b, c = rel[:, :, 0], rel[:, :, 1], rel[:, :, 2]
         la, lb, lc = (np.linalg.norm(v, axis=-1) for v in (a, b, c))
         numerator = np.einsum("pti,pti->pt", a, np.cross(b, c))
@@ -147,12 +180,43 @@ def placements(hand: Hand, data: pin.Data) -> list[pin.SE3]:
     return out
 
 
-def object_distances(
-    hand: Hand, data: pin.Data, scene: Scene, geometries: list[int] | None = None
-) -> list[ObjectDistance]:
-    """Signed distances (negative: penetration) of hand shapes to the object's surface."""
+@lru_cache(maxsize=8)
+def object_rules(hand: Hand) -> tuple[np.ndarray, np.ndarray]:
+    """Per collision geometry: its :func:`bounding_radius` and the least distance (m) to the
+    object its rule allows (−:data:`TIP_PENETRATION` for a fingertip, else
+    :data:`OBJECT_MARGIN`). Read once per hand (a Hand hashes by identity)."""
     objects = hand.collision_model.geometryObjects
-    poses = placements(hand, data)
+    radii = np.array([bounding_radius(obj.geometry) for obj in objects])
+    allowed = np.array(
+        [-TIP_PENETRATION if shape_kind(hand, k) == "tip" else OBJECT_MARGIN
+         for k in range(len(objects))]
+    )  # fmt: skip
+    return radii, allowed
+
+
+def bounding_radius(geometry) -> float:
+    """The radius of the smallest sphere about a box's, cylinder's or sphere's centre that
+    holds it."""
+    if isinstance(geometry, coal.Sphere):
+        return float(geometry.radius)
+    if isinstance(geometry, coal.Box):
+        return float(np.linalg.norm(geometry.halfSide))
+    if isinstance(geometry, coal.Cylinder):
+        return float(math.hypot(geometry.radius, geometry.halfLength))
+    raise TypeError(f"unsupported collision shape {type(geometry).__name__}")
+
+
+def object_distances(
+    hand: Hand,
+    data: pin.Data,
+    scene: Scene,
+    geometries: list[int] | None = None,
+    poses: list[pin.SE3] | None = None,
+) -> list[ObjectDistance]:
+    """Signed distances (negative: penetration) of hand shapes to the object's surface;
+    ``poses``: :func:`placements` when the caller has them."""
+    objects = hand.collision_model.geometryObjects
+    poses = placements(hand, data) if poses is None else poses
     indices = range(len(objects)) if geometries is None else geometries
     request, result = coal.DistanceRequest(), coal.DistanceResult()
     out = []
@@ -204,10 +268,14 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
         if low < margin - 1e-12:
             found.append(Collision(body_name(hand, k), "table", low, margin))
     if scene is not None:
-        inside = scene.contains(np.array([pose.translation for pose in poses]))
-        for item in object_distances(hand, data, scene):
-            kind = shape_kind(hand, item.geometry)
-            allowed = -TIP_PENETRATION if kind == "tip" else OBJECT_MARGIN
+        centres = np.array([pose.translation for pose in poses])
+        inside = scene.contains(centres)
+        radii, allowed_of = object_rules(hand)
+        # A shape whose lower bound on its distance clears its rule is outside the box, so
+        # outside the object, and farther than the rule asks: no collision, no coal query.
+        near = np.flatnonzero(scene.box_distance(centres) - radii <= allowed_of + FAR_SLACK)
+        for item in object_distances(hand, data, scene, near.tolist(), poses):
+            allowed = float(allowed_of[item.geometry])
             distance = -abs(item.distance) if inside[item.geometry] else item.distance
             if distance < allowed:
                 found.append(Collision(body_name(hand, item.geometry), "object", distance, allowed))

@@ -102,12 +102,12 @@ def test_step_qp_matches_the_constrained_minimiser():
     h = np.full(8, bound)
     qp = StepQP(4, 8)
     x = qp.solve(P, c, G, h)
-    assert np.all(G @ x <= h + 1e-6) and qp.osqp_calls == 1
+    assert np.all(G @ x <= h + 1e-6) and qp.solver_calls == 1
     # KKT by brute force: no feasible random point is better.
     cost = lambda y: 0.5 * y @ P @ y + c @ y  # noqa: E731
     samples = rng.uniform(-bound, bound, size=(2000, 4))
     assert cost(x) <= min(cost(s) for s in samples) + 1e-6
-    # An inactive box is solved without OSQP, exactly.
+    # An inactive box is solved without the solver, exactly.
     y = qp.solve(P, c, G, np.full(8, 10 * np.abs(free).max()))
     np.testing.assert_allclose(y, free)
     assert qp.shortcuts == 1
@@ -120,11 +120,11 @@ def test_wrist_of_identity_configuration_round_trips(hand):
     assert hand.joint_values(q)["f1_prox"] == 0.4
 
 
-def test_a_step_osqp_solves_neither_with_nor_without_clearance_ends_the_start(
+def test_a_step_the_solver_solves_neither_with_nor_without_clearance_ends_the_start(
     hand, cube, monkeypatch
 ):
     def fail(self, P, c, G, h):
-        raise StepQPError("OSQP: maximum iterations reached")
+        raise StepQPError("daqp: exit flag -1")
 
     monkeypatch.setattr(StepQP, "solve", fail)
     targets = _targets(hand)
@@ -136,8 +136,10 @@ def test_a_step_osqp_solves_neither_with_nor_without_clearance_ends_the_start(
 
 def test_the_l_extrusion_grasp_whose_fallback_step_failed_gets_an_answer():
     """The StepQPError of the fallback step (no clearance rows) left the IK: reach exited 2,
-    "bad input", on this valid plan (the L extrusion at 0.6 scale, moved on the table). Its
-    first start now ends early, unconverged, at that step."""
+    "bad input", on this valid plan (the L extrusion at 0.6 scale, moved on the table).
+    OSQP failed both steps there (out of iterations); daqp solves every step, and the IK
+    converges to a fingertip 1.27 mm into the object: an answer, unreachable. The failure
+    path itself: ``test_a_step_the_solver_solves_neither_with_nor_without_clearance_...``."""
     from test_reach_plans import plan_document
 
     from executor.plans.reader import parse_plan
@@ -155,5 +157,57 @@ def test_the_l_extrusion_grasp_whose_fallback_step_failed_gets_an_answer():
     )
     result = solve_grasp_ik(hand, targets, scene, IKOptions(starts=1))
     attempt = result.attempts[0]
-    assert attempt.qp_failures > 0 and not attempt.converged
-    assert attempt.iterations < IKOptions().max_iterations
+    assert attempt.qp_failures == 0 and attempt.converged
+    assert not attempt.feasible(result.options)
+    assert [(c.body, c.other) for c in attempt.collisions] == [("f2_tip", "object")]
+
+
+def test_clearance_rows_skip_only_shapes_that_are_far_from_the_object(hand, cube, monkeypatch):
+    # Along the IK from the fitted start: the rows left inactive without a distance query
+    # (bounding sphere beyond the activation distance of the object's box) are the rows
+    # that the query of every shape gives.
+    import pink
+
+    from executor.hand.kinematics import update
+    from executor.reaching.ik import start_poses
+    from executor.reaching.ik_terms import ClearanceLimit
+
+    limit = ClearanceLimit(hand, cube, slack=2e-4)
+    targets = _targets(hand)
+    skipped = 0
+    for wrist in start_poses(hand, targets, 5):
+        q = hand.configuration(wrist)
+        configuration = pink.Configuration(hand.model, update(hand, q), q)
+        rows, bounds = limit.compute_qp_inequalities(configuration, 1.0)
+        centres = np.array(
+            [configuration.data.oMi[o.parentJoint].act(o.placement).translation
+             for o in hand.collision_model.geometryObjects]
+        )[limit.avoiding]  # fmt: skip
+        skipped += int(np.sum(cube.box_distance(centres) - limit.radii > limit.activation))
+        with monkeypatch.context() as patch:
+            patch.setattr(cube, "box_distance", lambda points: np.zeros(len(points)))
+            every_rows, every_bounds = limit.compute_qp_inequalities(configuration, 1.0)
+        assert np.array_equal(rows, every_rows) and np.array_equal(bounds, every_bounds)
+    assert 0 < skipped < 5 * len(limit.avoiding)  # some shapes skipped, some queried
+
+
+def test_collision_checks_skip_only_shapes_that_keep_their_rule(hand, cube, monkeypatch):
+    # Configurations about the IK starts, some colliding: the collisions found with the
+    # bounding-box shortcut are those found by asking coal for every shape.
+    from executor.hand.collision import find_collisions
+    from executor.hand.kinematics import update
+    from executor.reaching.ik import start_poses
+
+    rng = np.random.default_rng(6)
+    found_some = 0
+    for wrist in start_poses(hand, _targets(hand), 5):
+        for _ in range(6):
+            joints = rng.uniform(hand.lower, hand.upper)
+            data = update(hand, np.concatenate([hand.configuration(wrist)[:7], joints]))
+            fast = find_collisions(hand, data, cube)
+            with monkeypatch.context() as patch:
+                patch.setattr(cube, "box_distance", lambda points: np.zeros(len(points)))
+                every = find_collisions(hand, data, cube)
+            assert fast == every
+            found_some += any(c.other == "object" for c in fast)
+    assert found_some > 0
