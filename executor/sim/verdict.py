@@ -165,7 +165,8 @@ def where_it_ended(run: RunRecord, end_pose: np.ndarray, rest_pose: np.ndarray) 
 def decided_at_squeeze(run: RunRecord, samples: dict) -> bool:
     """Whether the verdict is known at the end of the squeeze: the grasp is not the planned
     one (:func:`placement_reason`), which the lift and the hold cannot change. The run
-    then stops there (a third of the random_urdfs runs, docs/performance.md)."""
+    then stops there (23 of 26 drops of a random_urdfs sample did so before their URDF's
+    convex pieces became their collision shape, docs/performance.md)."""
     placed = placement(run.grasp, samples["squeeze_pose"], samples["squeeze_tips"],
                        run.tip_radius)  # fmt: skip
     return placement_reason(placed) is not None
