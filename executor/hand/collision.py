@@ -37,12 +37,12 @@ TABLE_MARGIN = 0.001
 TIP_PENETRATION = 0.0005
 SELF_MARGIN = 0.0
 FORCED_SLACK = 1e-9
+"""How much deeper than a rule's threshold (m) a violation must be to be :func:`forced_collisions`'s
+(rounding of the targets and of coal's distances)."""
 FAR_SLACK = 1e-6
 """m: how much farther than a clearance a shape's lower bound on its distance to the object
 (:meth:`Scene.box_distance` less :func:`bounding_radius`) must be for that clearance to be
 taken as kept without asking coal (covers coal's rounding)."""
-"""How much deeper than a rule's threshold (m) a violation must be to be :func:`forced_collisions`'s
-(rounding of the targets and of coal's distances)."""
 
 
 def millimetres(value: float, limit: float, decimals: int = 2) -> str:
