@@ -60,7 +60,7 @@ def patch_levels(
     return np.where(reaching, levels, np.nan)
 
 
-def unit_up(up) -> np.ndarray:
+def unit_up(up: tuple[float, float, float] | np.ndarray) -> np.ndarray:
     """``up`` as a unit 3-vector (:class:`InputError` when it is not a finite non-zero one)."""
     vector = np.asarray(up, dtype=float).reshape(-1)
     norm = float(np.linalg.norm(vector)) if vector.shape == (3,) else 0.0
@@ -70,7 +70,10 @@ def unit_up(up) -> np.ndarray:
 
 
 def contactable_polyhedron(
-    polyhedron: Polyhedron, security_distance: float, tip_radius: float, up=UP
+    polyhedron: Polyhedron,
+    security_distance: float,
+    tip_radius: float,
+    up: tuple[float, float, float] | np.ndarray = UP,
 ) -> Polyhedron:
     """The polyhedron to plan on: uncontactable faces marked with their reason, faces partly
     too low for the fingertip clipped to the part high enough."""

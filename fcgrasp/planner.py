@@ -155,7 +155,7 @@ def plan(
     security_distance: float = DEFAULT_SECURITY_DISTANCE,
     cone_edges: int = DEFAULT_CONE_EDGES,
     tip_radius: float = 0.0,
-    up=UP,
+    up: tuple[float, float, float] | np.ndarray = UP,
 ) -> Plan:
     """Plan up to ``top_k`` verified grasps on different face sets, best Q first.
 
