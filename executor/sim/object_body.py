@@ -286,14 +286,19 @@ def exact_parts(
     if pieces is None:
         store_cached(failed, f"no exact decomposition in at most {MAX_PIECES} pieces\n")
         return None
+    store_cached(out, _parts_obj(pieces))
+    return out
+
+
+def _parts_obj(pieces: list[trimesh.Trimesh]) -> str:
+    """An OBJ of parts: one ``o`` per piece, which Bullet makes one convex hull of."""
     lines, offset = [], 1
     for k, piece in enumerate(pieces):
         lines.append(f"o piece_{k}")
         lines.extend(f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in piece.vertices)
         lines.extend(f"f {a + offset} {b + offset} {c + offset}" for a, b, c in piece.faces)
         offset += len(piece.vertices)
-    store_cached(out, "\n".join(lines) + "\n")
-    return out
+    return "\n".join(lines) + "\n"
 
 
 def piece_parts(parts_b: tuple[np.ndarray, ...], cache_dir: Path, rebuild: bool = False) -> Path:
@@ -307,14 +312,8 @@ def piece_parts(parts_b: tuple[np.ndarray, ...], cache_dir: Path, rebuild: bool 
     out = cache_dir / f"pieces_{key}.obj"
     if not rebuild and cached_intact(out):
         return out
-    lines, offset = [], 1
-    for k, part in enumerate(parts_b):
-        hull = trimesh.Trimesh(part, process=False).convex_hull
-        lines.append(f"o piece_{k}")
-        lines.extend(f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in hull.vertices)
-        lines.extend(f"f {a + offset} {b + offset} {c + offset}" for a, b, c in hull.faces)
-        offset += len(hull.vertices)
-    store_cached(out, "\n".join(lines) + "\n")
+    hulls = [trimesh.Trimesh(part, process=False).convex_hull for part in parts_b]
+    store_cached(out, _parts_obj(hulls))
     return out
 
 
