@@ -87,17 +87,18 @@ def contactable_polyhedron(
         if face.id in support:
             continue
         one_convex = not face.holes and len(face.convex_pieces) == 1 and len(face.vertices) >= 3
-        check = _convex_face if one_convex else _any_face
-        lowest = None
+        lowest, allowed = None, None  # a flat face's least height; a patch's allowed part
         if tip_radius > 0 and face.spread == 0:
             lowest = table + tip_clear_height(tip_radius, -float(face.normal @ up))
-        levels = None
-        if tip_radius > 0 and face.spread > 0:
+        elif tip_radius > 0:
             levels = patch_levels(face, up, tip_radius, polyhedron.patch_distance, table)
-        if levels is None:
-            reason, clipped = check(face, up, lowest, security_distance, size)
+            allowed = None if levels is None else _high_enough(face, up, levels, size)
+        if one_convex and allowed is None:
+            reason, clipped = _convex_face(face, up, lowest, security_distance, size)
         else:
-            reason, clipped = _patch_face(face, up, levels, security_distance, size)
+            if lowest is not None:
+                allowed = _above(face, up, lowest, size)
+            reason, clipped = _any_face(face, allowed, security_distance, size)
         if reason == "degenerate":
             reasons[face.id] = "has no area (its outline is degenerate)"
         elif reason == "low":
@@ -143,36 +144,29 @@ def _convex_face(
     return None, None
 
 
-def _any_face(
-    face: Face, up: np.ndarray, lowest: float | None, security_distance: float, size: float
-) -> Check:
-    """:data:`Check` of any face, by shapely (holes, non-convex outlines, degenerate rings)."""
+def _any_face(face: Face, allowed, security_distance: float, size: float) -> Check:
+    """:data:`Check` of any face, by shapely (holes, non-convex outlines, degenerate rings);
+    ``allowed`` the part of its 2-D frame high enough for the fingertip (None: all)."""
     region = _region(face)
     if region.is_empty:
         return "degenerate", None
-    if lowest is not None:
-        region = region.intersection(_above(face, up, lowest, size))
+    if allowed is not None:
+        region = region.intersection(allowed)
         if region.is_empty or region.area <= 1e-12 * size * size:
             return "low", None
     if region.buffer(-security_distance).is_empty:
         return "narrow", None
-    if lowest is not None and region.area < face.area * (1 - 1e-9):
+    if allowed is not None and region.area < face.area * (1 - 1e-9):
         return None, _clipped(face, region)
     return None, None
 
 
-def _patch_face(
-    face: Face, up: np.ndarray, levels: np.ndarray, security_distance: float, size: float
-) -> Check:
-    """:data:`Check` of a patch whose true triangles need the heights ``levels``
-    (:func:`patch_levels`): the union of each triangle's part (in the patch's frame) high
-    enough for it."""
+def _high_enough(face: Face, up: np.ndarray, levels: np.ndarray, size: float):
+    """The part of a patch's 2-D frame high enough for the fingertip on each true triangle
+    (:func:`patch_levels`): the union of each triangle's projection cut at its level."""
     import shapely
     from shapely.geometry import Polygon
 
-    region = _region(face)
-    if region.is_empty:
-        return "degenerate", None
     parts = []
     for corners, level in zip(face.triangles, levels, strict=True):
         part = Polygon(face.to_2d(corners))
@@ -182,14 +176,7 @@ def _patch_face(
     # The parts of two triangles cut at different heights share a piece of edge whose
     # ends float rounding moves apart: snapped to 1e-9 of the size, they join (unsnapped,
     # random_urdfs 023's largest patch fell into hairline-separated halves).
-    region = region.intersection(shapely.union_all(parts, grid_size=1e-9 * size))
-    if region.is_empty or region.area <= 1e-12 * size * size:
-        return "low", None
-    if region.buffer(-security_distance).is_empty:
-        return "narrow", None
-    if region.area >= face.area * (1 - 1e-9):
-        return None, None
-    return None, _clipped(face, region)
+    return shapely.union_all(parts, grid_size=1e-9 * size)
 
 
 def _region(face: Face):
