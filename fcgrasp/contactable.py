@@ -22,7 +22,6 @@ import numpy as np
 from fcgrasp import convex
 from fcgrasp.errors import InputError
 from fcgrasp.polyhedron import Face, Polyhedron
-from fcgrasp.tolerances import object_diameter
 
 UP = (0.0, 0.0, 1.0)
 """The table's normal for a mesh as it stands (DESIGN.md: z up, the object on z = min z)."""
@@ -79,7 +78,7 @@ def contactable_polyhedron(
     too low for the fingertip clipped to the part high enough."""
     up = unit_up(up)
     table = float((polyhedron.vertices @ up).min())
-    size = object_diameter(polyhedron.vertices)  # the planner's size, however it turns
+    size = polyhedron.size  # the planner's size, however the object turns
     support = set(polyhedron.support_faces)
     faces = list(polyhedron.faces)
     reasons: dict[int, str] = {}

@@ -145,6 +145,12 @@ class Polyhedron:
         return np.array([self.vertices.min(axis=0), self.vertices.max(axis=0)])
 
     @cached_property
+    def size(self) -> float:
+        """The object's size, the scale of every tolerance: its diameter (metres,
+        :func:`~fcgrasp.tolerances.object_diameter`), the same however it is turned."""
+        return object_diameter(self.vertices)
+
+    @cached_property
     def mesh(self) -> trimesh.Trimesh:
         """The triangle mesh as a trimesh object (outward winding)."""
         import trimesh
@@ -164,8 +170,9 @@ class Polyhedron:
         """
         hull = self.convex_hull
         offsets = np.einsum("ij,ij->i", hull.face_normals, hull.vertices[hull.faces[:, 0]])
-        size = object_diameter(self.vertices)
-        return bool(np.all(hull.face_normals @ np.asarray(point, float) <= offsets + 1e-9 * size))
+        return bool(
+            np.all(hull.face_normals @ np.asarray(point, float) <= offsets + 1e-9 * self.size)
+        )
 
     @cached_property
     def hull_facets(self) -> tuple[np.ndarray, np.ndarray]:

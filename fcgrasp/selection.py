@@ -18,7 +18,7 @@ from fcgrasp import double_parallel, orientation, position
 from fcgrasp.errors import FcgraspWarning, InputError
 from fcgrasp.limits import check_mu
 from fcgrasp.polyhedron import Face, Polyhedron
-from fcgrasp.tolerances import TIE, Tolerances, object_diameter
+from fcgrasp.tolerances import TIE, Tolerances
 
 HALF_SPACE_TOLERANCE = TIE
 """A face is in front of a plane when a vertex is this far inside (relative to size): a
@@ -59,9 +59,9 @@ class FaceSet:
 
 
 def object_size(polyhedron: Polyhedron) -> float:
-    """The object's diameter (metres, :func:`~fcgrasp.tolerances.object_diameter`): the
-    scale of every tolerance, the same however the object is turned."""
-    return object_diameter(polyhedron.vertices)
+    """The object's diameter (metres, :attr:`Polyhedron.size`): the scale of every
+    tolerance, the same however the object is turned."""
+    return polyhedron.size
 
 
 def select_face_sets(polyhedron: Polyhedron, mu: float) -> list[FaceSet]:
