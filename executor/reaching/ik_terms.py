@@ -187,9 +187,8 @@ class ClearanceLimit(Limit):
             distances = iter(object_distances(self.hand, data, self.scene, near, poses))
             for out in far:
                 item = None if out else next(distances)
-                if item is not None:
-                    direction = item.on_hand - item.on_object
-                    norm = np.linalg.norm(direction)
+                direction = None if item is None else item.on_hand - item.on_object
+                norm = 0.0 if direction is None else np.linalg.norm(direction)
                 if item is None or item.distance > self.activation or norm < 1e-9:
                     rows.append(np.zeros(configuration.model.nv))
                     bounds.append(INACTIVE)
