@@ -25,6 +25,7 @@ import traceback
 import warnings
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning
+from fcgrasp.lazy import defer_imports
 
 COMMANDS = ("faces", "check", "plan", "forces", "reach", "run", "batch")
 
@@ -34,6 +35,29 @@ EXIT_INTERNAL = 3
 EXIT_CLOSED_PIPE = 141
 EXIT_INTERRUPTED = 130
 """128 + SIGINT, as a shell reports a command stopped by Ctrl-C."""
+
+UNUSED_IMPORTS = (
+    "numpy.f2py",
+    "numpy.testing",
+    "numpy.polynomial",
+    "scipy.ndimage",
+    "scipy.optimize",
+    "trimesh.nsphere",
+    "trimesh.path.polygons",
+    "trimesh.path.simplify",
+    "trimesh.voxel",
+)
+"""Modules that libraries import at module level and a plan never runs: deferred by the
+console script (:func:`fcgrasp.lazy.defer_imports`), they run only if used.
+
+SciPy's array-API layer copies NumPy's whole namespace, which imports ``numpy.f2py``,
+``numpy.testing`` and ``numpy.polynomial``; trimesh imports ``scipy.optimize`` (bounds),
+``scipy.ndimage`` (voxels) and its own bounding-sphere, path-simplifying and voxel
+modules (the last two through ``scipy.optimize`` and ``scipy.ndimage``). Together
+about 0.3 s of CPU of every command's start (benchmarks/bench_startup.py --floors).
+``fcgrasp run`` does use ``scipy.optimize`` (the force capacity's linear programs, the
+approach's least squares): there it runs when first imported by name, as before.
+"""
 
 
 NEGATIVE_NUMBER = re.compile(
@@ -115,6 +139,7 @@ def console() -> None:
     still run as usual. Not in :func:`main`, which tests and scripts call many times in
     one process.
     """
+    defer_imports(UNUSED_IMPORTS)
     code = main()
     gc.freeze()
     raise SystemExit(code)

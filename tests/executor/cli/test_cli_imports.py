@@ -82,3 +82,52 @@ def test_a_run_does_load_the_simulator(tmp_path):
     code, loaded = loaded_by("run", str(ROOT / "scenarios/too_heavy.toml"), "--out", str(tmp_path))
     assert code == 1  # too heavy: the force QP answers no before any simulation
     assert {"pinocchio", "numpy"} <= loaded
+
+
+CONSOLE_PROBE = """
+import atexit, json, sys
+from executor.cli import UNUSED_IMPORTS, console
+
+def report():
+    sys.stdout.flush()
+    ran = sorted(n for n in UNUSED_IMPORTS
+                 if n in sys.modules and type(sys.modules[n]).__name__ != "_Deferred")
+    sys.stderr.write("\\nRAN " + json.dumps(ran) + "\\n")
+
+atexit.register(report)
+sys.argv[0] = "fcgrasp"
+console()
+"""
+
+
+def console_run(*argv: str) -> tuple[int, str, list[str]]:
+    """Exit code and stdout of the console script ``fcgrasp ARGV``, and which of the deferred
+    modules (executor.cli.UNUSED_IMPORTS) ran."""
+    done = subprocess.run(
+        [sys.executable, "-c", CONSOLE_PROBE, *argv], capture_output=True, text=True, timeout=120
+    )
+    ran = json.loads(done.stderr.rsplit("RAN ", 1)[-1])
+    return done.returncode, done.stdout, ran
+
+
+def test_the_console_plan_runs_none_of_the_deferred_modules_and_prints_the_same():
+    """A plan needs none of the deferred modules, and deferring them changes no output."""
+    argv = ("plan", str(MESH), "--mu", "0.36", "--json")
+    code, stdout, ran = console_run(*argv)
+    assert code == 0
+    assert ran == []
+    by_main = "import sys; from executor.cli import main; sys.exit(main())"  # defers nothing
+    plain = subprocess.run(
+        [sys.executable, "-c", by_main, *argv], capture_output=True, text=True, timeout=120
+    )
+    assert (plain.returncode, plain.stdout) == (code, stdout)
+    assert json.loads(stdout)["grasps"]  # the paper example has grasps: the output is a plan
+
+
+def test_a_deferred_module_a_command_needs_runs_when_it_is_used(tmp_path):
+    """`fcgrasp run` computes force capacities with scipy.optimize: deferred, it still runs."""
+    code, _, ran = console_run(
+        "run", str(ROOT / "scenarios/too_heavy.toml"), "--out", str(tmp_path)
+    )
+    assert code == 1  # too heavy: the force QP answers no before any simulation
+    assert "scipy.optimize" in ran
