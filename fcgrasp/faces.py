@@ -10,14 +10,17 @@ boundary chaining of faces made of several triangles run in Python.
 from __future__ import annotations
 
 from collections import deque
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from fcgrasp.patches import is_sliver, spread
 from fcgrasp.polyhedron import Face
+
+if TYPE_CHECKING:  # the meshes come from fcgrasp.loading, which imports trimesh
+    import trimesh
 
 DEFAULT_ANGLE_TOLERANCE = np.radians(0.01)
 """Default coplanarity tolerance (radians): exact CAD-style meshes need no more."""

@@ -26,11 +26,9 @@ from fcgrasp.patches import (
     DEFAULT_PATCH_FLATNESS,
     merge_patches,
 )
-from fcgrasp.pieces import convex_parts, join_pieces
 from fcgrasp.polyhedron import Polyhedron
 from fcgrasp.support import table_support_faces
 from fcgrasp.tolerances import TIE, object_diameter
-from fcgrasp.urdf import read_urdf
 
 FORMATS = ("stl", "obj", "ply", "off")
 
@@ -107,6 +105,8 @@ def _existing_file(path: Path) -> Path:
 def _load_urdf(path: Path, scale, angle_tolerance, patch_angle, patch_distance) -> Polyhedron:
     """The polyhedron of an object URDF's mesh, in the link frame, its centre of mass the
     URDF's (the one a simulator of the URDF uses)."""
+    from fcgrasp.urdf import read_urdf  # here: a mesh file needs no URDF reader
+
     urdf = read_urdf(path)
     file_type = urdf.mesh.suffix.lower().lstrip(".")
     if file_type not in FORMATS:
@@ -220,6 +220,8 @@ def polyhedron_from_arrays(
     _check_triangles(mesh, source, size)
     pieces, parts = 1, ()
     if not _one_closed_body(mesh, source):
+        from fcgrasp.pieces import convex_parts, join_pieces  # here: most meshes are one body
+
         mesh, joined = join_pieces(mesh, source)
         pieces, parts = len(joined), convex_parts(joined, size)
     _orient(mesh, source)

@@ -42,21 +42,23 @@ UNUSED_IMPORTS = (
     "numpy.polynomial",
     "scipy.ndimage",
     "scipy.optimize",
+    "scipy.spatial.transform",
     "trimesh.nsphere",
     "trimesh.path.polygons",
     "trimesh.path.simplify",
     "trimesh.voxel",
 )
 """Modules that libraries import at module level and a plan never runs: deferred by the
-console script (:func:`fcgrasp.lazy.defer_imports`), they run only if used.
+console script (:func:`fcgrasp.lazy.defer_imports`), each runs only if it is used.
 
 SciPy's array-API layer copies NumPy's whole namespace, which imports ``numpy.f2py``,
-``numpy.testing`` and ``numpy.polynomial``; trimesh imports ``scipy.optimize`` (bounds),
-``scipy.ndimage`` (voxels) and its own bounding-sphere, path-simplifying and voxel
-modules (the last two through ``scipy.optimize`` and ``scipy.ndimage``). Together
-about 0.3 s of CPU of every command's start (benchmarks/bench_startup.py --floors).
-``fcgrasp run`` does use ``scipy.optimize`` (the force capacity's linear programs, the
-approach's least squares): there it runs when first imported by name, as before.
+``numpy.testing`` and ``numpy.polynomial``; ``scipy.spatial`` imports its rotations
+(``transform``); trimesh imports ``scipy.optimize`` (bounds) and its own bounding-sphere,
+path-polygon, path-simplifying and voxel modules, which import ``scipy.optimize`` and
+``scipy.ndimage``. Together 0.2-0.3 s of CPU of every command's start
+(``benchmarks/bench_startup.py``, docs/performance.md). ``fcgrasp run`` does use
+``scipy.optimize`` (the force capacity's linear programs, the approach's least squares):
+there it runs when the executor imports it, as before.
 """
 
 
