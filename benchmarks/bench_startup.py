@@ -14,13 +14,20 @@ time of processes that only import the plan's libraries (``python -c "import X"`
 same repeats), and where a plan process's import time goes, by top-level package
 (``-X importtime``: the modules' own times summed, medians over the repeats).
 
+``--compare N`` (with ``--baseline``) checks instead that both trees print the same:
+``plan`` as JSON and as text (``--top 3``) of every shipped object and of N seeded
+random_urdfs objects, and ``faces`` of the paper example; stdout, stderr and exit code,
+a traceback's frame lines (file names and line numbers) left out.
+
     python benchmarks/bench_startup.py --baseline /tmp/base-exec --repeat 7 --run --floors
+    python benchmarks/bench_startup.py --baseline /tmp/base-exec --compare 20
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import random
 import shutil
 import statistics
 import subprocess
@@ -43,11 +50,32 @@ RUN_COMMAND = (
     (["run", "scenarios/paper_example.toml"], 2.0),
 )
 
+QHULL_ALONE = """
+import glob, importlib.util, os, sys, types
+import numpy, scipy
+folder = os.path.join(os.path.dirname(scipy.__file__), "spatial")
+package = types.ModuleType("scipy.spatial")  # in place of scipy.spatial's __init__
+package.__path__ = [folder]
+sys.modules["scipy.spatial"] = package
+spec = importlib.util.spec_from_file_location(
+    "scipy.spatial._qhull", glob.glob(os.path.join(folder, "_qhull*"))[0]
+)
+qhull = importlib.util.module_from_spec(spec)
+sys.modules[spec.name] = qhull
+spec.loader.exec_module(qhull)
+corners = numpy.vstack([numpy.eye(6), -numpy.eye(6)])  # the 6-D cross-polytope: 64 facets
+assert len(qhull.ConvexHull(corners).equations) == 64
+"""
+"""SciPy's Qhull without the rest of scipy.spatial (its KD-trees, distances, rotations): the
+least any exact ε from SciPy's Qhull can cost. Bypassing a package's ``__init__`` is no
+way to ship, only a floor."""
+
 FLOORS = {
     "python -c pass": "pass",
     "import numpy": "import numpy",
     "import shapely": "import shapely.geometry, shapely.ops",
     "import scipy.spatial (Qhull)": "import scipy.spatial",
+    "Qhull's extension alone (a measurement only)": QHULL_ALONE,
     "import scipy.sparse.csgraph": "import scipy.sparse.csgraph",
     "all four (the plan's libraries but trimesh)": (
         "import numpy, shapely.geometry, shapely.ops, scipy.spatial, scipy.sparse.csgraph"
@@ -76,6 +104,59 @@ if hasattr(cli, "console"):
 raise SystemExit(cli.main())
 """
 """Runs the CLI of a given checkout as its console script would (``console`` where it has one)."""
+
+
+SHIPPED = {
+    "box.obj": "0.5",
+    "cube.stl": "0.5",
+    "l_extrusion.obj": "0.5",
+    "paper_example.obj": "0.36",
+    "tetrahedron.stl": "0.5",
+    "triangular_prism.ply": "0.5",
+    "wedge.off": "0.5",
+}
+"""The shipped objects (scenarios/objects) and the μ each is planned with."""
+
+
+def compared_commands(count: int, seed: int = 17) -> list[list[str]]:
+    """The commands of ``--compare``: the shipped objects and ``count`` random_urdfs ones."""
+    import pybullet_data
+
+    objects = [(f"scenarios/objects/{name}", mu) for name, mu in SHIPPED.items()]
+    urdfs = sorted(Path(pybullet_data.getDataPath()).glob("random_urdfs/*/*.urdf"))
+    random.Random(seed).shuffle(urdfs)
+    objects += [(str(path), "0.5") for path in urdfs[:count]]
+    commands = [["faces", PAPER_OBJECT]]
+    for path, mu in objects:
+        commands += [["plan", path, "--mu", mu, "--json"], ["plan", path, "--mu", mu, "--top", "3"]]
+    return commands
+
+
+def printed(tree: Path, arguments: list[str]) -> tuple[int, str, str]:
+    """Exit code, stdout and stderr of ``fcgrasp ARGUMENTS`` of ``tree``, a traceback's frame
+    lines (the tree's file names and line numbers) left out of stderr."""
+    done = subprocess.run(
+        [sys.executable, "-c", LAUNCHER, str(tree), *arguments],
+        cwd=ROOT, capture_output=True, text=True,
+    )  # fmt: skip
+    errors = [line for line in done.stderr.splitlines() if not line.startswith("  ")]
+    return done.returncode, done.stdout, "\n".join(errors)
+
+
+def compare(baseline: Path, count: int) -> None:
+    """Print every command whose output differs between the trees, then the count."""
+    commands = compared_commands(count)
+    same = 0
+    for arguments in commands:
+        before, after = printed(baseline, arguments), printed(ROOT, arguments)
+        if before == after:
+            same += 1
+        else:
+            print("differs:", " ".join(arguments), f"(exit {before[0]} -> {after[0]})")
+    print(
+        f"{len(commands)} commands ({count + len(SHIPPED)} objects): stdout, stderr and exit "
+        f"code the same in {same}, different in {len(commands) - same}"
+    )
 
 
 def process_cpu(tree: Path, arguments: list[str], cwd: Path) -> tuple[float, int]:
@@ -160,7 +241,14 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5, help="processes per command and tree")
     parser.add_argument("--run", action="store_true", help="also time " + RUN_COMMAND[0])
     parser.add_argument("--floors", action="store_true", help="also the import floors")
+    parser.add_argument("--compare", type=int, default=None, metavar="N",
+                        help="compare the trees' outputs (N random_urdfs objects)")  # fmt: skip
     args = parser.parse_args()
+    if args.compare is not None:
+        if args.baseline is None:
+            parser.error("--compare needs --baseline")
+        compare(args.baseline.resolve(), args.compare)
+        return
 
     sys.path.insert(0, str(ROOT))
     from executor.cli.output import format_table
