@@ -25,6 +25,7 @@ import traceback
 import warnings
 
 from fcgrasp.errors import FcgraspError, FcgraspWarning
+from fcgrasp.lazy import defer_imports
 
 COMMANDS = ("faces", "check", "plan", "forces", "reach", "run", "batch")
 
@@ -34,6 +35,31 @@ EXIT_INTERNAL = 3
 EXIT_CLOSED_PIPE = 141
 EXIT_INTERRUPTED = 130
 """128 + SIGINT, as a shell reports a command stopped by Ctrl-C."""
+
+UNUSED_IMPORTS = (
+    "numpy.f2py",
+    "numpy.testing",
+    "numpy.polynomial",
+    "scipy.ndimage",
+    "scipy.optimize",
+    "scipy.spatial.transform",
+    "trimesh.nsphere",
+    "trimesh.path.polygons",
+    "trimesh.path.simplify",
+    "trimesh.voxel",
+)
+"""Modules that libraries import at module level and a plan never runs: deferred by the
+console script (:func:`fcgrasp.lazy.defer_imports`), each runs only if it is used.
+
+SciPy's array-API layer copies NumPy's whole namespace, which imports ``numpy.f2py``,
+``numpy.testing`` and ``numpy.polynomial``; ``scipy.spatial`` imports its rotations
+(``transform``); trimesh imports ``scipy.optimize`` (bounds) and its own bounding-sphere,
+path-polygon, path-simplifying and voxel modules, which import ``scipy.optimize`` and
+``scipy.ndimage``. Together 0.2-0.3 s of CPU of every command's start
+(``benchmarks/bench_startup.py``, docs/performance.md). ``fcgrasp run`` does use
+``scipy.optimize`` (the force capacity's linear programs, the approach's least squares):
+there it runs when the executor imports it, as before.
+"""
 
 
 NEGATIVE_NUMBER = re.compile(
@@ -115,6 +141,7 @@ def console() -> None:
     still run as usual. Not in :func:`main`, which tests and scripts call many times in
     one process.
     """
+    defer_imports(UNUSED_IMPORTS)
     code = main()
     gc.freeze()
     raise SystemExit(code)
