@@ -96,7 +96,10 @@ def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
     areas = mesh.area_faces
     outward = np.zeros((count, 3))
     np.add.at(outward, labels, mesh.face_normals * areas[:, None])
-    inward = -outward / np.linalg.norm(outward, axis=1, keepdims=True)
+    lengths = np.linalg.norm(outward, axis=1, keepdims=True)
+    # A face of triangles too small for trimesh to give a normal (below its 1e-12 cross
+    # product; a join leaves some) sums to zero: it is made a sliver face below.
+    inward = -outward / np.where(lengths > 0, lengths, 1.0)
     face_area = np.bincount(labels, weights=areas, minlength=count)
     centroids = np.zeros((count, 3))
     np.add.at(centroids, labels, triangles.mean(axis=1) * areas[:, None])
@@ -119,6 +122,9 @@ def build_faces(mesh: trimesh.Trimesh, labels: np.ndarray) -> tuple[Face, ...]:
     face_triangles = [sorted_triangles[start:end] for start, end in bounds]
     faces = []
     for face_id, size in enumerate(sizes.tolist()):
+        if not lengths[face_id, 0]:
+            faces.append(_sliver_face(face_id, face_triangles[face_id]))
+            continue
         if size == 1:
             outer_loop, holes = single_rows[face_id], ()
         else:
@@ -228,8 +234,7 @@ def build_patch_faces(
     for face_id in np.flatnonzero((exact_per_patch > 1) | has_sliver).tolist():
         members = np.flatnonzero(patch_labels == face_id)
         solid = members[~sliver[members]]
-        if not len(solid) or not np.isfinite(faces[face_id].normal).all():
-            # an island of slivers: no reliable normal, no area, no contact
+        if not len(solid):  # an island of slivers: no reliable normal, no area, no contact
             faces[face_id] = _sliver_face(face_id, triangles[members])
             continue
         faces[face_id] = patch_face(face_id, triangles[members], normals[solid], faces[face_id])
@@ -237,8 +242,9 @@ def build_patch_faces(
 
 
 def _sliver_face(face_id: int, triangles: np.ndarray) -> Face:
-    """A face of slivers only: the normal of its largest cross product (+z if none), zero area;
-    the planner finds no room on it (fcgrasp.contactable)."""
+    """A face of slivers only, or of triangles too small to have a normal: the normal of its
+    largest cross product (+z if none), zero area; the planner finds no room on it
+    (fcgrasp.contactable)."""
     cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     largest = cross[int(np.argmax(np.linalg.norm(cross, axis=1)))]
     length = float(np.linalg.norm(largest))

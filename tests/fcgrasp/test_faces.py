@@ -15,7 +15,7 @@ from shapely.geometry import Polygon
 
 from fcgrasp import shapes
 from fcgrasp.errors import FcgraspWarning
-from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, group_faces
+from fcgrasp.faces import DEFAULT_ANGLE_TOLERANCE, build_faces, group_faces
 from fcgrasp.loading import load_polyhedron, polyhedron_from_arrays
 from fcgrasp.polyhedron import Face, Polyhedron
 
@@ -417,3 +417,27 @@ def test_random_hulls_at_any_tolerance_give_bounded_connected_faces(seed, count,
     assert_faces_within_tolerance_of_their_first_triangle(hull, labels, tolerance)
     _, first = np.unique(labels, return_index=True)
     assert np.all(np.diff(first) > 0)
+
+
+def test_a_triangle_too_small_for_a_normal_is_a_face_of_no_area():
+    # A join of touching pieces can leave triangles whose edges are a few 1e-7 m (random_urdfs
+    # 829: two of 0.3-0.6 µm): trimesh gives them no normal (cross product below 1e-12), and
+    # their face's normal was NaN, which broke `fcgrasp plan --json`. Here the top of a unit
+    # cube is fanned round two interior points 1e-7 m from a corner, so that the triangle of
+    # that corner and the two points has a cross product of 3e-14.
+    a, b, c, d = (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)
+    p1, p2 = (2e-7, 1e-7, 1), (1e-7, 2e-7, 1)
+    bottom = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]
+    vertices = np.array([a, b, c, d, p1, p2, *bottom], dtype=float)
+    top = [(0, 1, 4), (0, 4, 5), (0, 5, 3), (2, 3, 5), (2, 5, 4), (2, 4, 1)]
+    sides = [(6, 8, 7), (6, 9, 8), (6, 7, 1), (6, 1, 0), (7, 8, 2), (7, 2, 1)]
+    sides += [(8, 9, 3), (8, 3, 2), (9, 6, 0), (9, 0, 3)]
+    mesh = trimesh.Trimesh(vertices, top + sides, process=False)
+    assert mesh.is_watertight and mesh.volume == pytest.approx(1.0)
+    assert np.linalg.norm(mesh.face_normals[1]) == 0.0  # trimesh gives the tiny one none
+    faces = build_faces(mesh, group_faces(mesh, DEFAULT_ANGLE_TOLERANCE))
+    tiny = [face for face in faces if face.area == 0.0]
+    assert len(tiny) == 1 and len(faces) == 7
+    np.testing.assert_allclose(tiny[0].normal, [0.0, 0.0, -1.0], atol=1e-9)  # inward
+    assert all(np.isfinite(face.normal).all() for face in faces)
+    assert np.isclose(sum(face.area for face in faces), 6.0)
