@@ -1,7 +1,7 @@
 """``fcgrasp run SCENARIO.toml --out DIR``: plan, reach, balance and execute a grasp in PyBullet.
 
-Writes DIR/plan.json, reach.json, forces.json, result.json, log.jsonl,
-PyBullet's state logs and grasp.png. Exit 0 when the object is held, 1 when it
+Writes DIR/plan.json, reach.json, forces.json, result.json, log.jsonl, grasp.png
+and (``execution.state_logs``) PyBullet's state logs. Exit 0 when the object is held, 1 when it
 is dropped or a stage answers no (no grasp, unreachable, no forces), with the
 reason; a line "note: ..." each for what the run did differently from the plain
 stages (the object rested on other faces than ``fcgrasp plan`` takes, grasps skipped

@@ -59,6 +59,7 @@ _SCHEMA: dict[str, dict[str, tuple]] = {
         "lift_height": _NUMBER,
         "hold_time": _NUMBER,
         "log_every": (int,),
+        "state_logs": (bool,),
         "disturbances": (list,),
     },
 }
@@ -100,13 +101,12 @@ class Scenario:
 
 
 def _check_type(key: str, value, types: tuple) -> None:
-    if isinstance(value, bool) or not isinstance(value, types):
+    if (isinstance(value, bool) and bool not in types) or not isinstance(value, types):
         names = " or ".join(
-            {"str": "a string", "int": "an integer", "float": "a number", "list": "a list"}[
-                t.__name__
-            ]
+            {"str": "a string", "int": "an integer", "float": "a number", "list": "a list",
+             "bool": "true or false"}[t.__name__]
             for t in types
-        )
+        )  # fmt: skip
         raise InputError(f"scenario key {key!r}: expected {names}, got {value!r}")
 
 
@@ -359,6 +359,7 @@ def scenario_from_document(document: dict, path: Path) -> Scenario:
         log_every=_at_least_one(
             "execution.log_every", execution.get("log_every", defaults.log_every)
         ),
+        state_logs=execution.get("state_logs", defaults.state_logs),
         disturbances=_disturbances(execution.get("disturbances", []), time_step),
     )
     _check_duration(settings)

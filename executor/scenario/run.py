@@ -1,8 +1,9 @@
 """One scenario end to end: plan -> reach -> forces -> simulate, each stage's file in ``out``.
 
 Writes plan.json, reach.json, forces.json (the formats ``fcgrasp plan/reach/forces
---json`` print), result.json, log.jsonl, PyBullet's logs and grasp.png
-(:data:`RUN_FILES`; a previous run's are removed first). A stage that answers
+--json`` print), result.json, log.jsonl, grasp.png and, when the scenario asks
+(``execution.state_logs``), PyBullet's logs (:data:`RUN_FILES`; a previous run's are
+removed first). A stage that answers
 "no" (no force-closure grasp, none reachable, no forces within the limits,
 torques over the effort limits) ends the run with its reason; result.json is
 written in every case.

@@ -127,8 +127,9 @@ class _Run:
         self.step_count, self.time = 0, 0.0
         self.log = StepLog(None if out_dir is None else Path(out_dir) / "log.jsonl",
                            settings.log_every)  # fmt: skip
-        self.log_ids = [] if out_dir is None else start_state_logs(
-            c, Path(out_dir), [self.hand_body.body, self.object])  # fmt: skip
+        self.log_ids = []
+        if out_dir is not None and settings.state_logs:
+            self.log_ids = start_state_logs(c, Path(out_dir), [self.hand_body.body, self.object])
         self.touched: dict[str, dict] = {}
         self.phase = "settle"
         self.last_torques = np.zeros(9)
@@ -239,7 +240,7 @@ def simulate(
     cache_dir: str | Path | None = None,
 ) -> SimResult:
     """Run the five phases (three when the squeeze already decides: the module docstring);
-    write log.jsonl, PyBullet logs and grasp.png into ``out_dir``."""
+    write log.jsonl, grasp.png and (``settings.state_logs``) PyBullet's logs into ``out_dir``."""
     settings = SimSettings() if settings is None else settings
     cache = Path(cache_dir) if cache_dir is not None else Path.home() / ".cache" / "fcgrasp"
     started = time.perf_counter()

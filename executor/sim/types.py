@@ -40,7 +40,7 @@ class Disturbance:
 
 @dataclass(frozen=True)
 class SimSettings:
-    """Time step (s), solver iterations, phase durations (s) and gains of the execution."""
+    """Time step (s), solver iterations, phase durations (s), gains and logs of the execution."""
 
     time_step: float = 1.0 / 2000.0
     solver_iterations: int = 100
@@ -56,6 +56,10 @@ class SimSettings:
     bandwidth: float = 100.0
     damping_ratio: float = 1.0
     log_every: int = 10
+    state_logs: bool = False
+    """Also write PyBullet's own binary state logs (pybullet_robot.bin, pybullet_contacts.bin:
+    every step, for replaying a run with PyBullet's log readers); off by default, they cost
+    about a tenth of a run's simulation time and 4 MB (docs/execution.md, "Logs")."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -41,8 +41,11 @@ def test_box_is_held_and_every_file_is_written(box_run):
     code, out = box_run
     assert code == 0
     for name in ("plan.json", "reach.json", "forces.json", "result.json", "log.jsonl",
-                 "grasp.png", "pybullet_robot.bin", "pybullet_contacts.bin"):  # fmt: skip
+                 "grasp.png"):  # fmt: skip
         assert (out / name).stat().st_size > 0, name
+    # PyBullet's binary state logs only when the scenario asks (execution.state_logs)
+    assert not (out / "pybullet_robot.bin").exists()
+    assert not (out / "pybullet_contacts.bin").exists()
     result = json.loads((out / "result.json").read_text())
     assert result["schema"] == 1 and result["held"] is True and result["reason"] is None
     assert set(result["phases"]) == {"settle", "close", "squeeze", "lift", "hold"}

@@ -31,6 +31,12 @@ def test_shipped_box_scenario_resolves_the_mesh_and_defaults():
     assert scenario.mu == DEFAULT_MU and scenario.mass is None and scenario.pose is None
     assert scenario.settings.lift_height == pytest.approx(0.10)
     assert scenario.settings.hold_time == pytest.approx(2.0)
+    assert scenario.settings.state_logs is False  # PyBullet's binary logs: only when asked
+
+
+def test_state_logs_is_a_boolean_scenario_key(tmp_path):
+    path = _write(tmp_path, f"[object]\n{MESH}\n[execution]\nstate_logs = true\n")
+    assert load_scenario(path).settings.state_logs is True
 
 
 def test_every_shipped_scenario_loads():
@@ -92,6 +98,7 @@ def test_pose_and_disturbances(tmp_path):
         # Zero or negative counts ran (ignored by PyBullet, or logged every step).
         (f"[object]\n{MESH}\n[execution]\nsolver_iterations = 0\n", "execution.solver_iterations"),
         (f"[object]\n{MESH}\n[execution]\nlog_every = -1\n", "execution.log_every"),
+        (f"[object]\n{MESH}\n[execution]\nstate_logs = 1\n", "state_logs': expected true"),
         # Steps too long for contacts, a lift of 1000 km in 1 s, runs of 1e12 steps.
         (f"[object]\n{MESH}\n[execution]\ntime_step = 10.0\n", "execution.time_step"),
         # At 1 ms every shipped scenario ended "not the planned grasp": refused up front.

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import re
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +13,7 @@ import pytest
 import trimesh
 from pybullet_probe import PROBE_RADIUS, probed
 
+from executor.json_output import to_jsonable
 from executor.sim.object_body import mass_properties
 from executor.sim.run_loop import simulate
 from executor.sim.types import GraspToExecute, SimSettings
@@ -80,6 +84,29 @@ def test_planned_forces_hold_the_box_and_the_run_is_deterministic(box_grasp):
     assert first.phases["hold"]["object_xyz_end"] == pytest.approx(
         second.phases["hold"]["object_xyz_end"], abs=1e-12
     )
+
+
+def test_pybullet_state_logs_are_written_when_asked_and_change_nothing_else(box_grasp, tmp_path):
+    hand, grasp = box_grasp
+    plain, logged = tmp_path / "plain", tmp_path / "logged"
+    plain.mkdir(), logged.mkdir()
+    without = simulate(hand, grasp, SHORT, out_dir=plain)
+    with_logs = simulate(hand, grasp, dataclasses.replace(SHORT, state_logs=True), out_dir=logged)
+    assert sorted(p.name for p in plain.iterdir()) == ["grasp.png", "log.jsonl"]
+    # PyBullet's generic-robot log: a header, then one record a body (hand, object) a step
+    keys, fmt, records = (logged / "pybullet_robot.bin").read_bytes().split(b"\n", 2)
+    assert keys.startswith(b"stepCount,timeStamp,objectId,posX")
+    assert len(records) >= 2 * with_logs.steps * struct.calcsize(fmt.decode())
+    keys, _, records = (logged / "pybullet_contacts.bin").read_bytes().split(b"\n", 2)
+    assert keys.startswith(b"stepCount,timeStamp,contactFlag") and records
+    # the logs only watch: the same run, step for step
+    assert (plain / "log.jsonl").read_bytes() == (logged / "log.jsonl").read_bytes()
+    documents = []
+    for result in (without, with_logs):
+        document = to_jsonable(result.as_dict())
+        del document["wall_time"], document["phase_wall_times"]
+        documents.append(json.dumps(document))
+    assert documents[0] == documents[1]
 
 
 def test_without_the_squeeze_the_box_stays_on_the_table(box_grasp):
