@@ -84,10 +84,13 @@ class HandBody:
         states = p.getJointStates(self.body, self.joints, physicsClientId=self.client)
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
-    def pinocchio_q(self, positions: np.ndarray | None = None) -> np.ndarray:
+    def pinocchio_q(
+        self, positions: np.ndarray | None = None, out: np.ndarray | None = None
+    ) -> np.ndarray:
         """The Pinocchio configuration (free flyer at the palm frame + finger joints).
 
-        ``positions``: the finger joints when the caller has just read them.
+        ``positions``: the finger joints when the caller has just read them; ``out``: a
+        16-vector to write it into (the controller's, reused every step) instead of a new one.
         """
         import pybullet as p
 
@@ -97,7 +100,10 @@ class HandBody:
         base = pin.XYZQUATToSE3(np.array(position + orientation))  # PyBullet's xyzw, as Pinocchio's
         if positions is None:
             positions, _ = self.state()
-        return np.concatenate([pin.SE3ToXYZQUAT(base * self._palm_from_base), positions])
+        q = np.empty(7 + len(positions)) if out is None else out
+        q[:7] = pin.SE3ToXYZQUAT(base * self._palm_from_base)
+        q[7:] = positions
+        return q
 
 
 def load_hand_body(client: int, hand: Hand, wrist: np.ndarray, joints: np.ndarray) -> HandBody:

@@ -24,13 +24,34 @@ class StepLog:
     def write(self, record: dict) -> None:
         """Append one state (flat: NumPy arrays and numbers, rounded to 1e-9)."""
         if self._file is not None:
-            flat = {key: _rounded(value) for key, value in record.items()}
-            self._file.write(json.dumps(flat, separators=(",", ":")) + "\n")
+            self._file.write(_ENCODER.encode(_rounded_record(record)) + "\n")
 
     def close(self) -> None:
         if self._file is not None:
             self._file.close()
             self._file = None
+
+
+_ENCODER = json.JSONEncoder(separators=(",", ":"))
+"""``json.dumps(..., separators=(",", ":"))``'s encoder, made once (dumps makes one a call)."""
+
+
+def _rounded_record(record: dict) -> dict:
+    """Every value of a state as :func:`_rounded` makes it, the float arrays rounded together
+    in one NumPy call: the same numbers (the rounding is element by element), at the cost of
+    one rounding a line instead of one an array (np.round of a small array is ~10 µs)."""
+    arrays = [v for v in record.values() if isinstance(v, np.ndarray) and v.dtype == np.float64]
+    if not arrays:
+        return {key: _rounded(value) for key, value in record.items()}
+    rounded = np.round(np.concatenate([a.ravel() for a in arrays]), 9) + 0.0  # no "-0.0"
+    flat, offset = {}, 0
+    for key, value in record.items():
+        if isinstance(value, np.ndarray) and value.dtype == np.float64:
+            flat[key] = rounded[offset : offset + value.size].reshape(value.shape).tolist()
+            offset += value.size
+        else:
+            flat[key] = _rounded(value)
+    return flat
 
 
 def _rounded(value):

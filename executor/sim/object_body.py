@@ -479,7 +479,8 @@ def pose_from_pybullet(position, orientation) -> np.ndarray:
     """
     import pinocchio as pin
 
+    x, y, z, w = orientation  # the scalars straight in: no array to build (the same quaternion)
     transform = np.eye(4)
-    transform[:3, :3] = pin.Quaternion(np.asarray(orientation, dtype=float)).toRotationMatrix()
+    transform[:3, :3] = pin.Quaternion(w, x, y, z).toRotationMatrix()
     transform[:3, 3] = position
     return transform

@@ -124,6 +124,7 @@ class _Run:
             hand, grasp.q, grasp.forces, settings.bandwidth, settings.damping_ratio
         )
         self.q_fingers = grasp.q[7:].copy()
+        self.q_pin = np.empty(hand.model.nq)  # the controller's Pinocchio configuration
         self.step_count, self.time = 0, 0.0
         self.log = StepLog(None if out_dir is None else Path(out_dir) / "log.jsonl",
                            settings.log_every)  # fmt: skip
@@ -154,21 +155,22 @@ class _Run:
 
     def finger_contacts(self) -> np.ndarray:
         """(3, 3) world force of each fingertip on the object; records every touching link."""
-        forces = np.zeros((3, 3))
+        tips = self.hand_body.tip_links
+        forces = [[0.0, 0.0, 0.0] for _ in tips]
         for contact in self.p.getContactPoints(
             bodyA=self.object, bodyB=self.hand_body.body, physicsClientId=self.client
         ):
-            link = contact[4]
-            if contact[9] > 0.0:  # a point within Bullet's contact threshold may carry nothing
+            link, normal = contact[4], contact[9]
+            if normal > 0.0:  # a point within Bullet's contact threshold may carry nothing
                 touched = self.touched.setdefault(
                     self.hand_body.links[link], {"first_phase": self.phase, "max_normal_force": 0.0}
                 )
-                touched["max_normal_force"] = max(touched["max_normal_force"], contact[9])
-            force = contact[9] * np.asarray(contact[7])
-            force += contact[10] * np.asarray(contact[11]) + contact[12] * np.asarray(contact[13])
-            if link in self.hand_body.tip_links:
-                forces[self.hand_body.tip_links.index(link)] += force
-        return forces
+                touched["max_normal_force"] = max(touched["max_normal_force"], normal)
+            if link in tips:  # f n + (f1 d1 + f2 d2), each axis in floats (a few contacts)
+                total, (n, f1, d1, f2, d2) = forces[tips.index(link)], contact[7:8] + contact[10:14]
+                for axis in range(3):
+                    total[axis] += normal * n[axis] + (f1 * d1[axis] + f2 * d2[axis])
+        return np.array(forces)
 
     # -- control ----------------------------------------------------------------
     def position_control(self, targets: np.ndarray) -> None:
@@ -180,10 +182,11 @@ class _Run:
 
     def torque_control(self, scale: float) -> None:
         positions, velocities = self.hand_body.state()
-        q_pin = self.hand_body.pinocchio_q(positions)
+        q_pin = self.hand_body.pinocchio_q(positions, self.q_pin)
         tau = pin.computeGeneralizedGravity(self.hand.model, self.data, q_pin)[6:]
         feedforward = self.tau_ff if scale == 1.0 else scale * self.tau_ff  # 1.0 x: the same
-        tau += feedforward + self.kp @ (self.q_fingers - positions) - self.kd @ velocities
+        # .dot: the same BLAS product as @, without the matmul dispatch (a microsecond each)
+        tau += feedforward + self.kp.dot(self.q_fingers - positions) - self.kd.dot(velocities)
         # np.clip's result, without its dispatch (a tenth of this method's time)
         tau = np.minimum(np.maximum(tau, self.negative_limits), self.limits)
         self.last_torques = tau

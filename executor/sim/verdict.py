@@ -38,10 +38,16 @@ ON_TABLE = 0.002
 """m: an object whose lowest point ends within this of z = 0 ended on the table."""
 
 
-def relative(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
-    """Distance (m) and angle (rad) between two 4x4 poses."""
-    delta = np.linalg.inv(a) @ b
-    cosine = np.clip((np.trace(delta[:3, :3]) - 1.0) / 2.0, -1.0, 1.0)
+def relative(
+    a: np.ndarray, b: np.ndarray, a_inverse: np.ndarray | None = None
+) -> tuple[float, float]:
+    """Distance (m) and angle (rad) between two 4x4 poses; ``a_inverse``: inv(a) when the
+    caller has it (the same numbers, without inverting again)."""
+    delta = (np.linalg.inv(a) if a_inverse is None else a_inverse) @ b
+    # the trace and the clip to [-1, 1] in floats: np.trace and np.clip of one number cost
+    # more than the rest of this function (a NaN stays NaN, as with np.clip)
+    cosine = (delta[0, 0] + delta[1, 1] + delta[2, 2] - 1.0) / 2.0
+    cosine = -1.0 if cosine < -1.0 else 1.0 if cosine > 1.0 else cosine
     return float(np.linalg.norm(a[:3, 3] - b[:3, 3])), float(math.acos(cosine))
 
 
@@ -70,6 +76,8 @@ class Peaks:
             self.edges |= {first, first + count - 1, end - 1} if end > first else set()
         self.phases = {"lift": [0.0, 0.0], "hold": [0.0, 0.0]}
         self.each = [[0.0, 0.0] for _ in windows]
+        self._reference: np.ndarray | None = None  # the last reference and its inverse
+        self._inverse: np.ndarray | None = None
 
     def due(self, phase: str, k: int) -> bool:
         """True when step k (0-based) of ``phase`` is to be sampled."""
@@ -77,7 +85,9 @@ class Peaks:
 
     def record(self, phase: str, k: int, in_hand: np.ndarray, reference: np.ndarray) -> None:
         """Step k of ``phase``: the object's pose in the hand against its squeeze-end pose."""
-        distance, angle = relative(reference, in_hand)
+        if reference is not self._reference:  # one reference for a whole run: inverted once
+            self._reference, self._inverse = reference, np.linalg.inv(reference)
+        distance, angle = relative(reference, in_hand, self._inverse)
         peaks = [self.phases[phase]]
         if phase == "hold":
             peaks += [self.each[i] for i, (a, b) in enumerate(self.windows) if a <= k < b]
