@@ -11,7 +11,8 @@ the machine inflates every number).
 and exit included: issue 17's target, 2 s for the paper example), and with
 ``--baseline DIR`` the same runs of another checkout, alternating with this one's;
 then it compares each scenario's result.json between the two trees (timing keys
-dropped): held, reason, and the largest difference of any number in it.
+dropped): held, reason, and the largest difference of any number in it; and whether
+their log.jsonl are byte-identical.
 
     python benchmarks/bench_run.py --process --baseline /tmp/base-exec scenarios/*.toml
 """
@@ -91,15 +92,20 @@ def process_table(scenarios: list[Path], baseline: Path | None, repeat: int) -> 
                 largest, where, other = compare(base[1], mine[1])
                 same = base[0] == mine[0] and base[1]["held"] == mine[1]["held"]
                 same = same and base[1].get("reason") == mine[1].get("reason")
+                logs = [Path(scratch) / name / scenario.stem / "log.jsonl" for name in trees]
+                log = "-"  # no log.jsonl: the run stopped before the simulation
+                if all(f.is_file() for f in logs):
+                    same_log = logs[0].read_bytes() == logs[1].read_bytes()
+                    log = "identical" if same_log else "DIFFERENT"
                 checks.append([scenario.stem, "same" if same else "DIFFERENT",
-                               f"{largest:.3g}", where, ", ".join(other) or "-"])  # fmt: skip
+                               f"{largest:.3g}", where, ", ".join(other) or "-", log])  # fmt: skip
             rows.append(row)
     headers = ["scenario", "exit", "held", *(f"{name} CPU s" for name in trees)]
     print(format_table(headers + (["speed-up"] if baseline is not None else []), rows))
     if checks:
         print("\nresult.json, baseline against this tree (timing keys dropped):")
         print(format_table(["scenario", "exit/held/reason", "largest |difference|", "at",
-                            "other differences"], checks))  # fmt: skip
+                            "other differences", "log.jsonl"], checks))  # fmt: skip
     print(f"\nmedians of {repeat} processes each; target for paper_example: "
           f"{PROCESS_TARGET:g} s of CPU")  # fmt: skip
 

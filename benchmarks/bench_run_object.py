@@ -11,7 +11,7 @@ takes its ``timing``: plan (loading included), reach (the force QP of every cand
 included), simulate; the object body's creation inside simulate (convex pieces, from
 the decomposition cache when it has them) is its own column, so that a cold cache does
 not read as simulation time. Then the outcomes and result.json of the two trees are
-compared (timing keys dropped).
+compared (timing keys dropped), and their log.jsonl byte for byte.
 
 DIR is another checkout, e.g. ``mkdir DIR && git archive main executor fcgrasp hand_model
 | tar -x -C DIR``. The estimate for the 1,000 objects on 2 workers is the sample's mean
@@ -125,14 +125,20 @@ def main() -> None:
     load = os.getloadavg()[0]
     workers = {name: Worker(tree) for name, tree in trees.items()}
     rows: dict[str, list[dict]] = {name: [] for name in trees}
+    logs_same = logs_both = 0  # objects whose run wrote a log.jsonl in both trees
     with tempfile.TemporaryDirectory() as scratch:
         for index, path in enumerate(paths):
             order = list(trees) if index % 2 == 0 else list(reversed(trees))
+            logs = []
             for name in order:
                 out = Path(scratch) / name.replace(" ", "_") / Path(path).stem
                 rows[name].append(
                     {"object": Path(path).stem, **workers[name].run(path, out, args.mu)}
                 )
+                logs.append(out / "log.jsonl")
+            if len(logs) == 2 and all(log.is_file() for log in logs):
+                logs_both += 1
+                logs_same += logs[0].read_bytes() == logs[1].read_bytes()
             print(f"[{index + 1}/{len(paths)}] {Path(path).stem}: "
                   + ", ".join(f"{n} {outcome(rows[n][-1]['result'])} "
                               f"{rows[n][-1]['timing']['cpu']:.1f} s" for n in order),
@@ -176,7 +182,8 @@ def main() -> None:
                                f"{largest:.3g}", where, ", ".join(other[:6]) or "-"])  # fmt: skip
         print(
             f"\nheld, stage and reason the same in both trees: {same} of {len(paths)}; "
-            f"result.json identical (timing dropped): {identical} of {len(paths)}"
+            f"result.json identical (timing dropped): {identical} of {len(paths)}; "
+            f"log.jsonl byte-identical: {logs_same} of the {logs_both} simulated in both"
         )
         if checks:
             print(format_table(["object", "verdict", "largest |difference|", "at",
