@@ -15,16 +15,25 @@ dropped): held, reason, and the largest difference of any number in it; and whet
 their log.jsonl are byte-identical.
 
     python benchmarks/bench_run.py --process --baseline /tmp/base-exec scenarios/*.toml
+
+``--state-logs`` runs each scenario in process with PyBullet's binary state logs off and
+on (``execution.state_logs``), alternating, ``--repeat`` times each: the simulate stage's
+CPU time (at the run's own timing points), the .bin files' size, and whether result.json
+(timing dropped) and log.jsonl are the same both ways.
+
+    python benchmarks/bench_run.py --state-logs --repeat 3 scenarios/*.toml
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import statistics
 import tempfile
 import time
+import types
 from pathlib import Path
 
 from bench_startup import process_cpu, trees_of
@@ -110,6 +119,44 @@ def process_table(scenarios: list[Path], baseline: Path | None, repeat: int) -> 
           f"{PROCESS_TARGET:g} s of CPU")  # fmt: skip
 
 
+def state_logs_table(scenarios: list[Path], repeat: int) -> None:
+    """In process: each scenario with PyBullet's state logs off and on, alternating."""
+    import executor.scenario.run as run
+    from executor.cli.output import format_table
+    from executor.json_output import to_jsonable
+    from executor.scenario.file import load_scenario
+
+    run.time = types.SimpleNamespace(perf_counter=time.process_time)  # its timing, in CPU s
+    rows, totals = [], {False: 0.0, True: 0.0}
+    for path in scenarios:
+        scenario = load_scenario(path)
+        cpu, size, outputs = {False: [], True: []}, 0, {}
+        for k in range(repeat):
+            for logs in (False, True) if k % 2 == 0 else (True, False):
+                settings = dataclasses.replace(scenario.settings, state_logs=logs)
+                variant = dataclasses.replace(scenario, settings=settings)
+                with tempfile.TemporaryDirectory() as out:
+                    outcome = run.run_scenario(variant, out)
+                    if logs:
+                        size = sum(f.stat().st_size for f in Path(out).glob("*.bin"))
+                    log = Path(out) / "log.jsonl"
+                    document = to_jsonable(outcome.result)  # as result.json has it
+                    outputs[logs] = (document, log.read_bytes() if log.is_file() else None)
+                cpu[logs].append(outcome.result["timing"].get("simulate", 0.0))
+        off, on = (statistics.median(cpu[logs]) for logs in (False, True))
+        totals[False], totals[True] = totals[False] + sum(cpu[False]), totals[True] + sum(cpu[True])
+        largest, _, other = compare(outputs[False][0], outputs[True][0])
+        same = largest == 0.0 and not other and outputs[False][1] == outputs[True][1]
+        rows.append([path.stem, outputs[False][0]["held"], f"{off:.3f}", f"{on:.3f}",
+                     f"{off / on:.3f}" if on else "-", f"{size / 1e6:.2f}",
+                     "identical" if same else "DIFFERENT"])  # fmt: skip
+    print(format_table(["scenario", "held", "simulate CPU s, logs off", "logs on", "off / on",
+                        ".bin MB", "result.json and log.jsonl"], rows))  # fmt: skip
+    ratio = totals[False] / max(totals[True], 1e-9)
+    print(f"\nmedians of {repeat} runs each way; all runs: {totals[False]:.2f} s off, "
+          f"{totals[True]:.2f} s on, off / on {ratio:.3f}")  # fmt: skip
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenarios", nargs="*", type=Path, default=[ROOT / "scenarios/box.toml"])
@@ -126,7 +173,17 @@ def main() -> None:
         metavar="DIR",
         help="with --process: another checkout, measured in the same run",
     )
+    parser.add_argument(
+        "--state-logs",
+        action="store_true",
+        help="in process, each scenario with PyBullet's state logs off and on",
+    )
     args = parser.parse_args()
+    if args.state_logs:
+        load = os.getloadavg()[0]
+        state_logs_table([p.resolve() for p in args.scenarios], max(1, args.repeat))
+        print(f"load average (1 min): {load:.2f} before, {os.getloadavg()[0]:.2f} after")
+        return
     if args.process:
         load = os.getloadavg()[0]
         process_table([p.resolve() for p in args.scenarios], args.baseline, args.repeat)

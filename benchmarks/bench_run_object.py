@@ -135,7 +135,7 @@ def main() -> None:
                 rows[name].append(
                     {"object": Path(path).stem, **workers[name].run(path, out, args.mu)}
                 )
-                logs.append(out / "log.jsonl")
+                logs.append(out / Path(path).stem / "log.jsonl")  # make_jobs: OUT/<name>/
             if len(logs) == 2 and all(log.is_file() for log in logs):
                 logs_both += 1
                 logs_same += logs[0].read_bytes() == logs[1].read_bytes()

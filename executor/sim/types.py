@@ -58,8 +58,8 @@ class SimSettings:
     log_every: int = 10
     state_logs: bool = False
     """Also write PyBullet's own binary state logs (pybullet_robot.bin, pybullet_contacts.bin:
-    every step, for replaying a run with PyBullet's log readers); off by default, they cost
-    about a tenth of a run's simulation time and 4 MB (docs/execution.md, "Logs")."""
+    every step, for PyBullet's log readers); off by default: without them the simulation
+    takes 15 % less CPU time, and they are 4 MB a run (docs/execution.md, "Logs")."""
 
 
 @dataclass(frozen=True, eq=False)
