@@ -42,7 +42,7 @@ FORCED_SLACK = 1e-9
 FAR_SLACK = 1e-6
 """m: how much farther than a clearance a shape's lower bound on its distance to the object
 (:meth:`Scene.box_distance` less :func:`bounding_radius`) must be for that clearance to be
-taken as kept without asking coal (covers coal's rounding)."""
+taken as kept without asking coal (:meth:`Scene.surely_farther`; covers coal's rounding)."""
 
 
 def millimetres(value: float, limit: float, decimals: int = 2) -> str:
@@ -92,6 +92,13 @@ class Scene:
         points = np.asarray(points, dtype=float)
         outside = np.maximum(self.lower - points, 0.0) + np.maximum(points - self.upper, 0.0)
         return np.linalg.norm(outside, axis=-1)
+
+    def surely_farther(self, centres: np.ndarray, radii: np.ndarray, clearance) -> np.ndarray:
+        """Whether each sphere (``centres``, ``radii``) is farther than ``clearance`` (per
+        sphere or one for all) from the object, without asking coal: its lower bound on the
+        distance, the box distance less its radius, is beyond the clearance by
+        :data:`FAR_SLACK` (coal's rounding)."""
+        return self.box_distance(centres) - radii > np.asarray(clearance) + FAR_SLACK
 
     @classmethod
     def from_mesh(cls, vertices: np.ndarray, triangles: np.ndarray) -> Scene:
@@ -271,9 +278,9 @@ def find_collisions(hand: Hand, data: pin.Data, scene: Scene | None) -> list[Col
         centres = np.array([pose.translation for pose in poses])
         inside = scene.contains(centres)
         radii, allowed_of = object_rules(hand)
-        # A shape whose lower bound on its distance clears its rule is outside the box, so
-        # outside the object, and farther than the rule asks: no collision, no coal query.
-        near = np.flatnonzero(scene.box_distance(centres) - radii <= allowed_of + FAR_SLACK)
+        # A shape surely farther than its rule asks is outside the box, so outside the
+        # object: no collision, no coal query.
+        near = np.flatnonzero(~scene.surely_farther(centres, radii, allowed_of))
         for item in object_distances(hand, data, scene, near.tolist(), poses):
             allowed = float(allowed_of[item.geometry])
             distance = -abs(item.distance) if inside[item.geometry] else item.distance

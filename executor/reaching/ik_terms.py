@@ -22,7 +22,6 @@ from pink.limits import Limit
 from pink.tasks import Task
 
 from executor.hand.collision import (
-    FAR_SLACK,
     OBJECT_MARGIN,
     TABLE_MARGIN,
     Scene,
@@ -179,10 +178,9 @@ class ClearanceLimit(Limit):
             objects = self.hand.collision_model.geometryObjects
             poses = placements(self.hand, data)
             centres = np.array([poses[k].translation for k in self.avoiding])
-            # A shape whose bounding sphere stays beyond the activation distance of the
-            # object's bounding box is farther than that from the object: its row is
-            # inactive, as coal's distance would make it (FAR_SLACK covers coal's rounding).
-            far = self.scene.box_distance(centres) - self.radii > self.activation + FAR_SLACK
+            # A shape surely farther than the activation distance gets the inactive row
+            # coal's distance would give it.
+            far = self.scene.surely_farther(centres, self.radii, self.activation)
             near = [k for k, out in zip(self.avoiding, far, strict=True) if not out]
             distances = iter(object_distances(self.hand, data, self.scene, near, poses))
             for out in far:
