@@ -167,7 +167,8 @@ class _Run:
                 )
                 touched["max_normal_force"] = max(touched["max_normal_force"], normal)
             if link in tips:  # f n + (f1 d1 + f2 d2), each axis in floats (a few contacts)
-                total, (n, f1, d1, f2, d2) = forces[tips.index(link)], contact[7:8] + contact[10:14]
+                n, (f1, d1, f2, d2) = contact[7], contact[10:14]
+                total = forces[tips.index(link)]
                 for axis in range(3):
                     total[axis] += normal * n[axis] + (f1 * d1[axis] + f2 * d2[axis])
         return np.array(forces)
