@@ -22,6 +22,18 @@ CPU time (at the run's own timing points), the .bin files' size, and whether res
 (timing dropped) and log.jsonl are the same both ways.
 
     python benchmarks/bench_run.py --state-logs --repeat 3 scenarios/*.toml
+
+``--floor`` prints what no change to the run's own code can go below for each scenario
+(default: the paper example), at the time step and phases the evidence fixed
+(docs/execution.md): a fresh process that only imports the libraries a run cannot do
+without (:data:`RUN_LIBRARIES`, with the console script's deferrals), the CPU time spent
+inside PyBullet's ``stepSimulation`` during an in-process run (at the run's 100 solver
+iterations, and at 20, the fewest that kept every verdict) and inside the joint control's
+PyBullet calls (:data:`CONTROL_CALLS`); their sum against the whole ``fcgrasp run``
+process and the 2 s target, with the run's own plan and reach beside it. ``--repeat`` runs
+of each, medians.
+
+    python benchmarks/bench_run.py --floor --repeat 5
 """
 
 from __future__ import annotations
@@ -31,12 +43,13 @@ import dataclasses
 import json
 import os
 import statistics
+import sys
 import tempfile
 import time
 import types
 from pathlib import Path
 
-from bench_startup import process_cpu, trees_of
+from bench_startup import child_cpu, process_cpu, trees_of
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = 5.0
@@ -44,6 +57,17 @@ TARGET = 5.0
 PROCESS_TARGET = 2.0
 """CPU s, issue 17's target for a whole ``fcgrasp run`` process of the paper example."""
 TIMING_KEYS = {"timing", "wall_time", "phase_wall_times"}
+RUN_LIBRARIES = """
+from executor.cli import UNUSED_IMPORTS
+from fcgrasp.lazy import defer_imports
+defer_imports(UNUSED_IMPORTS)
+import numpy, shapely.geometry, shapely.ops, scipy.spatial, scipy.sparse.csgraph, trimesh
+import pybullet, pinocchio, daqp, qpsolvers, osqp
+"""
+"""A process that imports what a run cannot do without, deferred as the console script defers:
+the mesh (trimesh, SciPy's graphs), the plan's ε (Qhull), the regions (shapely), the hand and
+its IK (Pinocchio with coal, daqp), the forces' QP (qpsolvers, OSQP) and the physics
+(PyBullet). Matplotlib and the picture's PNG writer are left out: outputs, not needs."""
 
 
 def numbers(document, path: str = ""):
@@ -157,9 +181,98 @@ def state_logs_table(scenarios: list[Path], repeat: int) -> None:
           f"{totals[True]:.2f} s on, off / on {ratio:.3f}")  # fmt: skip
 
 
+CONTROL_CALLS = ("getJointStates", "setJointMotorControlArray")
+"""The PyBullet calls of the joint control, made every step: read the joints, set the torques."""
+
+
+def floor_run(scenario, iterations: int) -> dict:
+    """One in-process run of the scenario at ``iterations`` solver iterations: CPU seconds of
+    its plan and reach stages, inside ``stepSimulation``, inside :data:`CONTROL_CALLS`; steps,
+    held."""
+    import pybullet
+
+    import executor.scenario.run as run
+
+    spent = {"steps": 0.0, "control": 0.0}
+    originals = {name: getattr(pybullet, name) for name in ("stepSimulation", *CONTROL_CALLS)}
+
+    def timed(name: str, key: str):
+        call = originals[name]
+
+        def wrapper(*args, **kwargs):
+            started = time.process_time()
+            value = call(*args, **kwargs)
+            spent[key] += time.process_time() - started
+            return value
+
+        return wrapper
+
+    pybullet.stepSimulation = timed("stepSimulation", "steps")
+    for name in CONTROL_CALLS:
+        setattr(pybullet, name, timed(name, "control"))
+    clock, run.time = run.time, types.SimpleNamespace(perf_counter=time.process_time)
+    settings = dataclasses.replace(scenario.settings, solver_iterations=iterations)
+    try:
+        with tempfile.TemporaryDirectory() as out:
+            outcome = run.run_scenario(dataclasses.replace(scenario, settings=settings), out)
+    finally:
+        run.time = clock
+        for name, call in originals.items():
+            setattr(pybullet, name, call)
+    timing = outcome.result["timing"]
+    spent["plan and reach"] = timing["plan"] + timing["reach"]
+    return {**spent, "count": outcome.result.get("steps", 0), "held": outcome.held}
+
+
+def floor_table(scenarios: list[Path], repeat: int) -> None:
+    """Per scenario: the import and physics floors, their sum, the project's own plan and reach,
+    the whole process."""
+    from executor.cli.output import format_table
+    from executor.scenario.file import load_scenario
+
+    imports = [child_cpu([sys.executable, "-c", RUN_LIBRARIES], ROOT) for _ in range(repeat)]
+    if any(code != 0 for _, code in imports):
+        raise SystemExit("the import-only process failed")
+    imported = statistics.median(seconds for seconds, _ in imports)
+    rows = []
+    for path in scenarios:
+        scenario = load_scenario(path)
+        floor_run(scenario, 100)  # warm-up: the project's own modules load on first use
+        runs = {100: [], 20: []}
+        whole = []
+        for k in range(repeat):
+            for iterations in (100, 20) if k % 2 == 0 else (20, 100):
+                runs[iterations].append(floor_run(scenario, iterations))
+            with tempfile.TemporaryDirectory() as out:
+                whole.append(process_cpu(ROOT, ["run", str(path), "--out", out], ROOT)[0])
+
+        medians = {
+            (iterations, key): statistics.median(one[key] for one in runs[iterations])
+            for iterations in runs
+            for key in ("plan and reach", "steps", "control")
+        }
+        floor = imported + medians[100, "steps"] + medians[100, "control"]
+        held = {one["held"] for one in runs[100] + runs[20]}
+        rows.append([path.stem, runs[100][0]["count"], "/".join(map(str, sorted(held))),
+                     f"{imported:.3f}", f"{medians[100, 'steps']:.3f}",
+                     f"{medians[100, 'control']:.3f}", f"{floor:.3f}",
+                     f"{medians[20, 'steps']:.3f}", f"{medians[100, 'plan and reach']:.3f}",
+                     f"{statistics.median(whole):.3f}", f"{PROCESS_TARGET:g}"])  # fmt: skip
+    print(format_table(["scenario", "steps", "held", "imports s", "steps s", "control calls s",
+                        "floor s", "steps s (20 it.)", "plan and reach s", "whole process s",
+                        "target s"], rows))  # fmt: skip
+    print(
+        f"\nCPU seconds, medians of {repeat}. imports: a process importing RUN_LIBRARIES; "
+        "plan and reach: those stages of an in-process run; steps: inside stepSimulation, at "
+        "100 solver iterations (and at 20); control calls: inside getJointStates and "
+        "setJointMotorControlArray; floor: imports + steps + control calls (the project's own "
+        "work, such as plan and reach, comes on top)"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("scenarios", nargs="*", type=Path, default=[ROOT / "scenarios/box.toml"])
+    parser.add_argument("scenarios", nargs="*", type=Path, help="default: the box")
     parser.add_argument("--repeat", type=int, default=1, help="runs per scenario (default 1)")
     parser.add_argument(
         "--process",
@@ -178,7 +291,19 @@ def main() -> None:
         action="store_true",
         help="in process, each scenario with PyBullet's state logs off and on",
     )
+    parser.add_argument(
+        "--floor",
+        action="store_true",
+        help="the imports' and PyBullet's steps' CPU floor of a run (default: the paper example)",
+    )
     args = parser.parse_args()
+    if args.floor:
+        load = os.getloadavg()[0]
+        scenarios = args.scenarios or [ROOT / "scenarios/paper_example.toml"]
+        floor_table([p.resolve() for p in scenarios], max(1, args.repeat))
+        print(f"load average (1 min): {load:.2f} before, {os.getloadavg()[0]:.2f} after")
+        return
+    args.scenarios = args.scenarios or [ROOT / "scenarios/box.toml"]
     if args.state_logs:
         load = os.getloadavg()[0]
         state_logs_table([p.resolve() for p in args.scenarios], max(1, args.repeat))
