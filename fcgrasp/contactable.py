@@ -112,7 +112,7 @@ def contactable_polyhedron(
             )
         elif clipped is not None:
             faces[face.id] = clipped
-    return dataclasses.replace(polyhedron, faces=tuple(faces), uncontactable=reasons)
+    return polyhedron.replace(faces=tuple(faces), uncontactable=reasons)
 
 
 Check = tuple[str | None, Face | None]

@@ -9,7 +9,6 @@ format's normal reading, not a defect, and is not reported.
 
 from __future__ import annotations
 
-import dataclasses
 import warnings
 from pathlib import Path
 
@@ -144,7 +143,7 @@ def _load_urdf(path: Path, scale, angle_tolerance, patch_angle, patch_distance) 
             FcgraspWarning,
             stacklevel=2,
         )
-    return dataclasses.replace(polyhedron, center_of_mass=center)
+    return polyhedron.replace(center_of_mass=center)
 
 
 def _read_mesh(path: Path, file_type: str) -> tuple[np.ndarray, np.ndarray]:

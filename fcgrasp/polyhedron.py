@@ -102,6 +102,10 @@ def _is_convex(ring: list[tuple[float, float]]) -> bool:
     return all(turn >= -1e-12 * scale for turn in turns)
 
 
+MESH_CACHES = ("size", "mesh", "convex_hull", "hull_facets")
+"""The cached properties of a :class:`Polyhedron` that its vertices and triangles decide."""
+
+
 @dataclass(frozen=True, eq=False)
 class Polyhedron:
     """A closed, connected, consistently wound polyhedron in its own frame (metres).
@@ -133,6 +137,16 @@ class Polyhedron:
     (:func:`fcgrasp.pieces.convex_parts`)."""
     uncontactable: dict[int, str] = dataclasses.field(default_factory=dict)
     """Faces no fingertip can touch, with the reason (:mod:`fcgrasp.contactable`)."""
+
+    def replace(self, **changes) -> Polyhedron:
+        """A copy with the given fields changed; the caches that depend on the mesh alone
+        (:data:`MESH_CACHES`) carried over when its vertices and triangles stay."""
+        copy = dataclasses.replace(self, **changes)
+        if "vertices" not in changes and "triangles" not in changes:
+            for name in MESH_CACHES:
+                if name in self.__dict__:
+                    copy.__dict__[name] = self.__dict__[name]
+        return copy
 
     @property
     def spread(self) -> float:
@@ -224,4 +238,4 @@ class Polyhedron:
             raise InputError(
                 f"support face {unknown[0]} does not exist (faces are 0..{len(self.faces) - 1})"
             )
-        return dataclasses.replace(self, support_faces=ids)
+        return self.replace(support_faces=ids)

@@ -125,6 +125,15 @@ def test_with_support_faces_replaces_sorts_and_deduplicates(box):
     assert changed.faces is box.faces
 
 
+def test_a_copy_keeps_the_mesh_caches_only_while_the_mesh_stays():
+    box = load_polyhedron(OBJECTS / "box.obj")
+    size, facets = box.size, box.hull_facets
+    kept = box.with_support_faces(())
+    assert kept.__dict__["size"] is size and kept.__dict__["hull_facets"] is facets
+    moved = box.replace(vertices=2.0 * box.vertices)
+    assert "size" not in moved.__dict__ and moved.size == pytest.approx(2.0 * size)
+
+
 def test_with_no_support_faces_every_face_is_contactable(box):
     assert len(box.with_support_faces(()).contactable_faces) == 6
 
