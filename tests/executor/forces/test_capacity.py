@@ -17,6 +17,9 @@ per finger, so both capacities drop by f_min tan(π/8).
 
 from __future__ import annotations
 
+from functools import partial
+
+import cube_grasp
 import numpy as np
 import pytest
 
@@ -33,14 +36,7 @@ from executor.forces.solve import solve_forces
 from executor.sim.types import Disturbance
 from fcgrasp.errors import InputError
 
-A = 0.05
-CUBE_POINTS = np.array([[-A, 0.0, 0.0], [A, 0.0, 0.0], [0.0, -A, 0.0]])
-CUBE_NORMALS = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-
-
-def cube_problem(**changes) -> ForceProblem:
-    options = {"mu": 0.5, "mass": 0.2, "f_min": 0.0, "f_max": 20.0, **changes}
-    return ForceProblem(CUBE_POINTS, CUBE_NORMALS, center_of_mass=np.zeros(3), **options)
+cube_problem = partial(cube_grasp.cube_problem, f_min=0.0)  # the docstring's f_min = 0
 
 
 @pytest.mark.parametrize("f_min", [0.0, 0.5, 2.0])

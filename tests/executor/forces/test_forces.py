@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from cube_grasp import CUBE_NORMALS, CUBE_POINTS, A, cube_problem
 
 from executor.forces.capacity import grasp_capacity
 from executor.forces.problem import (
@@ -37,15 +38,7 @@ from executor.forces.solve import OsqpForceSolver, solve_forces
 from fcgrasp.closure import contact_frames, contact_wrenches
 from fcgrasp.errors import InputError
 
-A = 0.05
 G = 9.81
-CUBE_POINTS = np.array([[-A, 0.0, 0.0], [A, 0.0, 0.0], [0.0, -A, 0.0]])
-CUBE_NORMALS = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-
-
-def cube_problem(**changes) -> ForceProblem:
-    options = {"mu": 0.5, "mass": 0.2, "f_min": 0.5, "f_max": 20.0, **changes}
-    return ForceProblem(CUBE_POINTS, CUBE_NORMALS, center_of_mass=np.zeros(3), **options)
 
 
 def closed_form(mass, mu, margin, f_min, sides) -> np.ndarray:
