@@ -22,6 +22,7 @@ Rules (stated in docs/hand.md):
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations
@@ -31,6 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from executor.hand.model import DIGITS, Hand
+from fcgrasp.errors import FcgraspWarning
 
 OBJECT_MARGIN = 0.001
 TABLE_MARGIN = 0.001
@@ -143,6 +145,59 @@ class Scene:
 
 
 _IDENTITY = coal.Transform3s()
+
+
+def box_support_scale() -> float:
+    """The factor by which coal's support function of a box scales the box's negative
+    half-sides in this process (see :func:`_fix_box_support`), read from the distance of a
+    2 m cube to a ball of radius 0.5 m centred 3 m from it along -x: 1.5 m less the cube's
+    extra reach (the ball's support along an axis is exact)."""
+    ball = coal.Transform3s(np.eye(3), np.array([-3.0, 0.0, 0.0]))
+    distance = coal.distance(
+        coal.Box(2.0, 2.0, 2.0), _IDENTITY, coal.Ellipsoid(0.5, 0.5, 0.5), ball,
+        coal.DistanceRequest(), coal.DistanceResult(),
+    )  # fmt: skip
+    return 1.0 + (1.5 - float(distance))
+
+
+def _fix_box_support() -> float:
+    """Make this process's box support scale 1 by asking coal about a box before anything
+    else does; returns the scale (:func:`box_support_scale`).
+
+    coal 3.0's support function of a box (``getShapeSupport(const Box*, ...)``, which GJK and
+    EPA call for every query with a box) scales the box's negative half-sides by a factor
+    held in a function-local ``static const`` that the process's first call sets: 1 + 1e-10
+    if that call's direction has a zero component, else 1. Every later distance to the palm
+    box carries that factor in its last bits, and the IK's steps amplify them, so a reach's
+    answer depended on which box query a process happened to make first: a clearance row of
+    the palm against the object (its first GJK direction is axis-aligned in the box's frame:
+    1 + 1e-10) or a digit against the palm (turned: 1). In a batch worker that was the first
+    object's, and random_urdfs 204 reached after 201 had one IK attempt end 7.1 mm from its
+    target instead of 1.8 mm (docs/dataset.md). Here the first call is a cylinder against a
+    box turned about all three axes, so the box gets a direction with no zero component: the
+    scale is 1, and the box is the URDF's. A process that asked coal about a box before
+    importing this module keeps the scale it got, which a warning reports.
+    """
+    turned = coal.Transform3s(pin.rpy.rpyToMatrix(0.3, 0.5, 0.7), np.array([1.0, 0.0, 0.0]))
+    coal.distance(
+        coal.Cylinder(0.1, 0.2), _IDENTITY, coal.Box(0.2, 0.2, 0.2), turned,
+        coal.DistanceRequest(), coal.DistanceResult(),
+    )  # fmt: skip
+    scale = box_support_scale()
+    if scale != 1.0:
+        warnings.warn(
+            f"coal was asked about a box before executor.hand.collision was imported: its box "
+            f"support scale is {scale!r}, not 1 (coal keeps the first call's), so the hand's "
+            "distances may differ from another process's in their last bits",
+            FcgraspWarning,
+            stacklevel=2,
+        )
+    return scale
+
+
+BOX_SUPPORT_SCALE = _fix_box_support()
+"""This process's box support scale (:func:`_fix_box_support`): 1 unless coal was asked about
+a box before this module was imported."""
 
 
 @dataclass(frozen=True)
