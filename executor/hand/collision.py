@@ -164,19 +164,20 @@ def _fix_box_support() -> float:
     """Make this process's box support scale 1 by asking coal about a box before anything
     else does; returns the scale (:func:`box_support_scale`).
 
-    coal 3.0's support function of a box (``getShapeSupport(const Box*, ...)``, which GJK and
-    EPA call for every query with a box) scales the box's negative half-sides by a factor
-    held in a function-local ``static const`` that the process's first call sets: 1 + 1e-10
-    if that call's direction has a zero component, else 1. Every later distance to the palm
-    box carries that factor in its last bits, and the IK's steps amplify them, so a reach's
-    answer depended on which box query a process happened to make first: a clearance row of
-    the palm against the object (its first GJK direction is axis-aligned in the box's frame:
-    1 + 1e-10) or a digit against the palm (turned: 1). In a batch worker that was the first
-    object's, and random_urdfs 204 reached after 201 had one IK attempt end 7.1 mm from its
-    target instead of 1.8 mm (docs/dataset.md). Here the first call is a cylinder against a
-    box turned about all three axes, so the box gets a direction with no zero component: the
-    scale is 1, and the box is the URDF's. A process that asked coal about a box before
-    importing this module keeps the scale it got, which a warning reports.
+    coal 3.0's support function of a box (``getShapeSupport(const Box*, ...)``, which GJK
+    and EPA call for a box against a mesh or another shape) scales the box's negative
+    half-sides by a factor held in a function-local ``static const`` that the process's
+    first call sets: 1 + 1e-10 if that call's direction has a zero component, else 1. Every
+    later distance to the palm box carries that factor in its last bits, and the IK's steps
+    amplify them, so a reach's answer depended on which box query a process made first: a
+    clearance row of the palm against the object (its first GJK direction is axis-aligned
+    in the box's frame: 1 + 1e-10) or a digit against the palm (turned: 1). In a batch
+    worker that was the first object's, and random_urdfs 204 reached after 201 had one IK
+    attempt end 7.1 mm from its target instead of 1.8 mm (docs/dataset.md). Here the first
+    call is a cylinder against a box turned about all three axes, so the box gets a
+    direction with no zero component: the scale is 1, and the box is the URDF's. A process
+    that asked coal about a box before importing this module keeps the scale it got, which
+    a warning reports.
     """
     turned = coal.Transform3s(pin.rpy.rpyToMatrix(0.3, 0.5, 0.7), np.array([1.0, 0.0, 0.0]))
     coal.distance(
