@@ -221,7 +221,7 @@ def polyhedron_from_arrays(
     if not _one_closed_body(mesh, source):
         from fcgrasp.pieces import convex_parts, join_pieces  # here: most meshes are one body
 
-        mesh, joined = join_pieces(mesh, source)
+        mesh, joined = join_pieces(mesh, source, size)
         pieces, parts = len(joined), convex_parts(joined, size)
     _orient(mesh, source)
 

@@ -52,13 +52,13 @@ the plane of any of its faces: a decomposition's hulls written with 6 or more di
 
 
 def join_pieces(
-    mesh: trimesh.Trimesh, source: str
+    mesh: trimesh.Trimesh, source: str, size: float
 ) -> tuple[trimesh.Trimesh, list[trimesh.Trimesh]]:
     """One closed solid from a mesh of closed pieces that overlap or touch, and the pieces
-    it was made of."""
+    it was made of; ``size`` is the object's (its diameter,
+    :func:`~fcgrasp.tolerances.object_diameter`), the scale of the gaps it joins."""
     import manifold3d  # a few-face polyhedron in one piece never needs it
 
-    size = float(np.ptp(mesh.vertices, axis=0).max())
     pieces = _pieces(mesh, source)
     grown = []
     for piece in pieces:

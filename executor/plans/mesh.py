@@ -97,8 +97,7 @@ def check_contacts(polyhedron, grasps, name: str, scale: float) -> None:
 def check_support_on_table(polyhedron, rotation, translation, support_faces) -> None:
     """:class:`InputError` unless every support face, in the order given, lies on z = 0
     with the object at (``rotation``, ``translation``)."""
-    vertices = np.asarray(polyhedron.vertices, dtype=float)
-    tolerance = 1e-6 * float(np.ptp(vertices, axis=0).max())
+    tolerance = 1e-6 * polyhedron.size  # of the object's diameter
     for face in support_faces:
         heights = (polyhedron.faces[face].vertices @ rotation.T)[:, 2] + translation[2]
         if np.abs(heights).max() > tolerance:

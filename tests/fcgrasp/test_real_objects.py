@@ -125,6 +125,17 @@ def test_pieces_closer_than_the_join_gap_are_joined(gap):
     assert joined.pieces == 2 and len(joined.faces) == 6
 
 
+@pytest.mark.parametrize("degrees", [0.0, 30.0])
+def test_the_join_gap_is_of_the_diameter_however_the_pieces_are_turned(degrees):
+    # Two 5 cm cubes 13 um apart: 1.3 JOIN_GAP of their 10 cm length, beyond the 1.2 that
+    # the pieces' growth closes when the size is that length, within it of their 12.2 cm
+    # diameter. Measured by the bounding box, they joined turned 30 deg (11.2 cm) only.
+    mesh = _two_cubes(1.3 * JOIN_GAP * 0.1)
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(math.radians(degrees), [0, 0, 1]))
+    joined = polyhedron_from_arrays(*_arrays(mesh))
+    assert joined.pieces == 2 and len(joined.faces) == 6
+
+
 def test_pieces_sharing_vertices_with_other_triangulations_are_a_clear_error():
     # Exactly touching cubes: merged, their wall's corners are shared, its diagonals differ.
     with pytest.raises(MeshError, match="pieces touch along edges that more than two triangles"):
