@@ -252,13 +252,14 @@ def floor_table(scenarios: list[Path], repeat: int) -> None:
             for key in ("plan and reach", "steps", "control")
         }
         floor = imported + medians[100, "steps"] + medians[100, "control"]
-        held = {one["held"] for one in runs[100] + runs[20]}
-        rows.append([path.stem, runs[100][0]["count"], "/".join(map(str, sorted(held))),
+        held = [one["held"] for one in runs[100] + runs[20]]
+        result = "held" if all(held) else f"held {sum(held)} of {len(held)}"
+        rows.append([path.stem, runs[100][0]["count"], result,
                      f"{imported:.3f}", f"{medians[100, 'steps']:.3f}",
                      f"{medians[100, 'control']:.3f}", f"{floor:.3f}",
                      f"{medians[20, 'steps']:.3f}", f"{medians[100, 'plan and reach']:.3f}",
                      f"{statistics.median(whole):.3f}", f"{PROCESS_TARGET:g}"])  # fmt: skip
-    print(format_table(["scenario", "steps", "held", "imports s", "steps s", "control calls s",
+    print(format_table(["scenario", "steps", "result", "imports s", "steps s", "control calls s",
                         "floor s", "steps s (20 it.)", "plan and reach s", "whole process s",
                         "target s"], rows))  # fmt: skip
     print(
