@@ -49,7 +49,7 @@ import time
 import types
 from pathlib import Path
 
-from bench_startup import child_cpu, process_cpu, trees_of
+from bench_startup import DEFERRALS, child_cpu, process_cpu, trees_of
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = 5.0
@@ -57,13 +57,10 @@ TARGET = 5.0
 PROCESS_TARGET = 2.0
 """CPU s, issue 17's target for a whole ``fcgrasp run`` process of the paper example."""
 TIMING_KEYS = {"timing", "wall_time", "phase_wall_times"}
-RUN_LIBRARIES = """
-from executor.cli import UNUSED_IMPORTS
-from fcgrasp.lazy import defer_imports
-defer_imports(UNUSED_IMPORTS)
-import numpy, shapely.geometry, shapely.ops, scipy.spatial, scipy.sparse.csgraph, trimesh
-import pybullet, pinocchio, daqp, qpsolvers, osqp
-"""
+RUN_LIBRARIES = DEFERRALS + (
+    "import numpy, shapely.geometry, shapely.ops, scipy.spatial, scipy.sparse.csgraph, trimesh\n"
+    "import pybullet, pinocchio, daqp, qpsolvers, osqp\n"
+)
 """A process that imports what a run cannot do without, deferred as the console script defers:
 the mesh (trimesh, SciPy's graphs), the plan's ε (Qhull), the regions (shapely), the hand and
 its IK (Pinocchio with coal, daqp), the forces' QP (qpsolvers, OSQP) and the physics

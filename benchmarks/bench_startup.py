@@ -70,6 +70,13 @@ assert len(qhull.ConvexHull(corners).equations) == 64
 least any exact ε from SciPy's Qhull can cost. Bypassing a package's ``__init__`` is no
 way to ship, only a floor."""
 
+DEFERRALS = (
+    "from executor.cli import UNUSED_IMPORTS\n"
+    "from fcgrasp.lazy import defer_imports\n"
+    "defer_imports(UNUSED_IMPORTS)\n"
+)
+"""Code that defers the modules this tree's console script defers (``executor.cli.console``)."""
+
 FLOORS = {
     "python -c pass": "pass",
     "import numpy": "import numpy",
@@ -81,12 +88,7 @@ FLOORS = {
         "import numpy, shapely.geometry, shapely.ops, scipy.spatial, scipy.sparse.csgraph"
     ),
     "import trimesh": "import trimesh",
-    "import trimesh, this tree's deferrals": (
-        "from executor.cli import UNUSED_IMPORTS\n"
-        "from fcgrasp.lazy import defer_imports\n"
-        "defer_imports(UNUSED_IMPORTS)\n"
-        "import trimesh"
-    ),
+    "import trimesh, this tree's deferrals": DEFERRALS + "import trimesh",
 }
 """Label -> code of a process that imports what a plan cannot do without."""
 
