@@ -4,10 +4,10 @@ Numba is not a dependency of fcgrasp; this measures what adding it for §3.2 +
 §3.3 would cost, with numba installed outside the project, for example
 ``pip install --target DIR --no-deps numba llvmlite`` and
 ``PYTHONPATH=DIR python benchmarks/bench_planner_numba.py``. It prints the CPU
-time of ``import numba``, of the first call of one compiled Sutherland–Hodgman
-clip (its compilation: every process pays it unless numba caches the machine
-code in files, which the project may not write beside its sources), and of one
-call from Python once compiled.
+time of ``import numba``, of the first call of the compiled Sutherland–Hodgman
+clip kernel (its compilation: every process pays it unless numba caches the
+machine code in files, which the project may not write beside its sources), and
+of one call of it from Python, on one clip, once compiled.
 
 ``--replay`` then records every clip and hull of each object's §3.1–§3.3
 (``bench_planner_floor.recorded_calls``: the shipped objects and the 20- and
@@ -33,38 +33,20 @@ OBJECTS = Path(__file__).resolve().parents[1] / "scenarios" / "objects"
 FORMATS = (".stl", ".obj", ".ply", ".off")
 
 
-def call_cost(numba) -> None:
-    """Print numba's import, one clip's compilation and one call from Python."""
-
-    @numba.njit(cache=False)
-    def clip(xs, ys, n, a, b, c, out_x, out_y):  # the scalar kernel's loop (fcgrasp.convex.clip)
-        m = 0
-        px, py = xs[n - 1], ys[n - 1]
-        dp = a * px + b * py - c
-        for i in range(n):
-            qx, qy = xs[i], ys[i]
-            dq = a * qx + b * qy - c
-            if (dp > 0 and dq < 0) or (dp < 0 and dq > 0):
-                t = dp / (dp - dq)
-                out_x[m], out_y[m] = px + t * (qx - px), py + t * (qy - py)
-                m += 1
-            if dq <= 0:
-                out_x[m], out_y[m] = qx, qy
-                m += 1
-            px, py, dp = qx, qy, dq
-        return m
-
-    xs, ys = np.array([0.0, 1.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0])
-    out_x, out_y = np.empty(9), np.empty(9)
+def call_cost(clip_all) -> None:
+    """Print the compilation of the clip kernel (its first call) and one call from Python."""
+    xy, offsets = packed([[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]])
+    line = np.array([[1.0, 0.3, 0.5]])
+    out, ends = np.empty((9, 2)), np.zeros(2, dtype=np.int64)
     start = time.process_time()
-    clip(xs, ys, 4, 1.0, 0.3, 0.5, out_x, out_y)
+    clip_all(xy, offsets, line, out, ends)
     t_compile = time.process_time() - start
     start = time.process_time()
     for _ in range(CALLS):
-        clip(xs, ys, 4, 1.0, 0.3, 0.5, out_x, out_y)
+        clip_all(xy, offsets, line, out, ends)
     t_call = (time.process_time() - start) / CALLS
-    print(f"first call (compiling one clip kernel) {t_compile:.2f} s; one call from Python "
-          f"after that {1e6 * t_call:.2f} µs")  # fmt: skip
+    print(f"first call (compiling the clip kernel) {t_compile:.2f} s; one call of one clip "
+          f"from Python after that {1e6 * t_call:.2f} µs")  # fmt: skip
 
 
 def compiled_kernels(numba):
@@ -151,7 +133,7 @@ def unpacked(points: np.ndarray, offsets: np.ndarray) -> list[list[tuple[float, 
     return [rows[offsets[k] : offsets[k + 1]] for k in range(len(offsets) - 1)]
 
 
-def replay_table(numba, repeats: int) -> None:
+def replay_table(clip_all, hull_all, repeats: int) -> None:
     """Per object: sets, clips and hulls a set, the scalar and the compiled kernel floors."""
     from bench_orientation import sphere_polyhedron
     from bench_planner_floor import recorded_calls
@@ -159,7 +141,6 @@ def replay_table(numba, repeats: int) -> None:
     from fcgrasp import convex
     from fcgrasp.loading import load_polyhedron
 
-    clip_all, hull_all = compiled_kernels(numba)
     cases = [(path.stem, load_polyhedron(path), 0.36 if path.stem == "paper_example" else 0.5)
              for path in sorted(p for p in OBJECTS.iterdir() if p.suffix in FORMATS)]  # fmt: skip
     cases += [(f"sphere {2 * n - 4}", sphere_polyhedron(n), 0.5) for n in (12, 24)]
@@ -180,8 +161,7 @@ def replay_table(numba, repeats: int) -> None:
 
         clip_args = (clip_xy, clip_offsets, lines, clip_out, clip_ends)
         hull_args = (hull_xy, hull_offsets, hull_out, hull_ends, work)
-        clip_all(*clip_args)  # compiles the kernels
-        hull_all(*hull_args)
+        hull_all(*hull_args)  # compiles the hull kernel
         t_compiled = min(
             _seconds(clip_all, *clip_args) + _seconds(hull_all, *hull_args) for _ in range(repeats)
         )
@@ -216,9 +196,10 @@ def main() -> None:
     except ImportError:
         raise SystemExit("numba is not installed (see this script's docstring)") from None
     print(f"numba {numba.__version__}: import {time.process_time() - start:.2f} s CPU")
-    call_cost(numba)
+    clip_all, hull_all = compiled_kernels(numba)
+    call_cost(clip_all)
     if args.replay:
-        replay_table(numba, args.repeats)
+        replay_table(clip_all, hull_all, args.repeats)
 
 
 if __name__ == "__main__":
