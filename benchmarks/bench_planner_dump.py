@@ -98,6 +98,8 @@ def rounded(value):
         return float(f"{value:.12g}")
     if isinstance(value, list):
         return [rounded(v) for v in value]
+    if isinstance(value, dict):
+        return {key: rounded(v) for key, v in value.items()}
     return value
 
 

@@ -116,6 +116,32 @@ def intersect(polygon: Polygon, convex: Polygon) -> Polygon:
     return polygon
 
 
+def pairwise_intersections(polygons: Sequence[Polygon], convexes: Sequence[Polygon]):
+    """The non-empty ``intersect(p, q)`` for each p in ``polygons``, q in ``convexes``, in order.
+
+    Pairs whose bounding boxes are apart are skipped: their intersection is empty (the
+    clips could leave at most a rounding-sized sliver). The boxes are computed once per
+    polygon, so a pair that cannot meet costs four comparisons instead of the clips that
+    empty it: between two faces of many pieces most pairs are such (random_urdfs: 94 %
+    of the intersections the planner asked for were empty).
+    """
+    boxes = [_box(q) for q in convexes]
+    for p in polygons:
+        px0, py0, px1, py1 = _box(p)
+        for q, (qx0, qy0, qx1, qy1) in zip(convexes, boxes, strict=True):
+            if px0 <= qx1 and qx0 <= px1 and py0 <= qy1 and qy0 <= py1:
+                clipped = intersect(p, q)
+                if clipped:
+                    yield clipped
+
+
+def _box(polygon: Polygon) -> tuple[float, float, float, float]:
+    """The bounding box (x0, y0, x1, y1) of a non-empty polygon."""
+    xs = [x for x, _ in polygon]
+    ys = [y for _, y in polygon]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
 def inset(polygon: Polygon, distance: float) -> Polygon:
     """A convex polygon with every edge moved ``distance`` inwards (a mitred negative buffer).
 

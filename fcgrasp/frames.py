@@ -115,6 +115,13 @@ class FaceMap:
         (m00, m01, t0), (m10, m11, t1) = (frame.axes @ face.affine).tolist()
         return cls(m00, m01, m10, m11, t0, t1)
 
+    @classmethod
+    def between(cls, source: Face, target: Face) -> FaceMap:
+        """The projection of ``source``'s plane on ``target``'s, in both faces' own coordinates."""
+        (m00, m01, t0), (m10, m11, t1) = (target.frame[:2] @ source.affine).tolist()
+        c0, c1 = (target.frame[:2] @ target.centroid).tolist()
+        return cls(m00, m01, m10, m11, t0 - c0, t1 - c1)
+
     def apply(self, polygon: convex.Polygon) -> convex.Polygon:
         """The polygon's image on the plane."""
         m00, m01, m10, m11, t0, t1 = self.m00, self.m01, self.m10, self.m11, self.t0, self.t1

@@ -75,12 +75,8 @@ def _inside(inner, outer, faces, frame: PlaneFrame, indices, tol: Tolerances, pe
         segment = shapely.make_valid(segment)  # a polygon collapsed to a sliver is invalid
         along_border = region.boundary.buffer(tol.tie).covers(segment)
         return planar.region_inside(segment, region, tol.area) and not along_border
-    overlap = sum(
-        convex.area(convex.intersect(piece, other))
-        for piece in inner
-        for other in outer
-        if convex.area(other) > 0
-    )
+    convexes = [other for other in outer if convex.area(other) > 0]
+    overlap = sum(convex.area(part) for part in convex.pairwise_intersections(inner, convexes))
     outside = area - overlap
     if outside <= tol.area:
         return True

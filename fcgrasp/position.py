@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -288,13 +288,14 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     n2s = unit(project_on_plane(n2, n3))
     frame_s = thumb_plane(n3, n2s)
     verdict = Verdict(faces, tol, frame_s)
-    pieces_s = project_pieces(faces, frame_s)
+    maps_s = [FaceMap.of(face, frame_s) for face in faces]
+    pieces_s = project_pieces(faces, frame_s, maps_s)
     nested = nested_stage(faces, frame_s, pieces_s, tol)
     if nested is not None:
         return verdict(nested)
     if n2s is None:
         return verdict("3.2 simple: n_2^s undefined (n_2 parallel to n_3)")
-    a13 = [c for p in pieces_s[0] for q in pieces_s[2] if (c := convex.intersect(p, q))]
+    a13 = [maps_s[2].apply(piece) for piece in thumb_overlap(faces[0], faces[2])]
     if sum(convex.area(piece) for piece in a13) <= tol.area:
         return verdict("3.2 simple step 1: A^s_13 empty")
     f_band = planar.common_interval(
@@ -308,3 +309,18 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
         pieces_s=pieces_s,
         regions={"F^s_123": f_band, "A^s_13": a13},
     )
+
+
+@lru_cache(maxsize=4096)
+def thumb_overlap(finger: Face, thumb: Face) -> tuple[convex.Polygon, ...]:
+    """A^s_13 of a simple set, in the thumb's face coordinates: A1 projected on A3, ∩ A3.
+
+    A1 is parallel to A3, and Π_s is parallel to A3 whatever the set's A2 (which only
+    turns Π_s's axes about n3), so the overlap is the same region for every A2: made
+    once per pair of faces (random_urdfs: 17,310 simple sets had 2,036 such pairs) and
+    carried onto each set's Π_s by A3's own projection. Cached per face objects, which
+    are immutable and hash by identity (as :func:`fcgrasp.frames.face_polygon`).
+    """
+    to_thumb = FaceMap.between(finger, thumb)
+    projected = [to_thumb.apply(piece) for piece in finger.convex_pieces]
+    return tuple(convex.pairwise_intersections(projected, thumb.convex_pieces))

@@ -119,10 +119,8 @@ def _overlap_area(first, second, f_s: convex.Polygon) -> float:
     """A^s_ov: the area of A^s_1 ∩ A^s_2 ∩ F^s, from the fingers' convex pieces on Π_s."""
     if convex.area(f_s) == 0:
         return 0.0
-    total = 0.0
-    for piece in first:
-        inside = convex.intersect(piece, f_s)
-        for other in second:
-            if inside and convex.area(other) > 0:
-                total += convex.area(convex.intersect(inside, other))
-    return total
+    insides = [inside for piece in first if (inside := convex.intersect(piece, f_s))]
+    convexes = [other for other in second if convex.area(other) > 0]
+    return sum(
+        (convex.area(part) for part in convex.pairwise_intersections(insides, convexes)), 0.0
+    )

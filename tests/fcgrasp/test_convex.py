@@ -173,3 +173,23 @@ def test_line_pieces_match_shapely_on_non_convex_polygons(data, point, angle):
     far = np.multiply(direction, 9)
     line = LineString([np.subtract(point, far), np.add(point, far)])
     assert total == pytest.approx(shapely.union_all(polygons).intersection(line).length, abs=1e-9)
+
+
+def test_pairwise_intersections_skip_pairs_apart_and_keep_the_order():
+    unit = convex.square((0.5, 0.5), 0.5)
+    far = convex.translate(unit, 3.0, 0.0)
+    shifted = convex.translate(unit, 0.5, 0.0)
+    parts = list(convex.pairwise_intersections([unit, far], [far, shifted]))
+    # unit ∩ far is empty; unit ∩ shifted is [0.5, 1] x [0, 1]; far ∩ far is far itself.
+    assert [convex.area(part) for part in parts] == pytest.approx([0.5, 1.0])
+    assert convex.centroid(parts[0]) == pytest.approx((0.75, 0.5))
+    assert convex.centroid(parts[1]) == pytest.approx((3.5, 0.5))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.data())
+def test_pairwise_intersections_are_the_non_empty_intersections(data):
+    polygons = [random_convex(data, f"polygon {k}") for k in range(3)]
+    convexes = [random_convex(data, f"convex {k}") for k in range(3)]
+    everything = [c for p in polygons for q in convexes if (c := convex.intersect(p, q))]
+    assert list(convex.pairwise_intersections(polygons, convexes)) == everything

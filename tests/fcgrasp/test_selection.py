@@ -11,7 +11,7 @@ from lp_margin import closure_margin
 from scipy.optimize import minimize
 
 from executor.cli import main
-from fcgrasp import orientation, selection, shapes
+from fcgrasp import orientation, planar, selection, shapes
 from fcgrasp.closure import check_force_closure, contact_wrenches
 from fcgrasp.contacts import construct_contacts
 from fcgrasp.errors import FcgraspWarning
@@ -377,3 +377,33 @@ def test_a_face_collapsed_to_a_sliver_by_float32_does_not_break_the_nesting_test
     solid = polyhedron_from_arrays(mesh.vertices.astype(np.float32), mesh.faces, "l.stl")
     stages = table(select_face_sets(solid, 0.5))
     assert stages[(1, 3, 5)] == ("double-opposite-parallel", "accepted")
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.7])
+def test_the_thumb_overlap_is_the_faces_overlap_on_each_sets_plane(angle):
+    """A^s_13 made once per pair (A1, A3) and carried to Π_s is the overlap of the two faces'
+    projections on that Π_s, for every A2 of the pair: the caps of a U-shaped prism (faces
+    of several convex pieces), tilted so that the overlap is a part of each."""
+    from fcgrasp.frames import FaceMap, project_pieces, thumb_plane
+    from fcgrasp.position import thumb_overlap, unit
+
+    outline = np.array([[0, 0], [3, 0], [3, 2], [2, 2], [2, 1], [1, 1], [1, 2], [0, 2]]) * 0.01
+    mesh = shapes.prism(outline, 0.02)
+    shear = np.eye(4)
+    shear[0, 2] = 0.4  # the top cap slides along x over the bottom one
+    mesh.apply_transform(trimesh.transformations.rotation_matrix(angle, [0, 0, 1]) @ shear)
+    faces = solid(mesh).faces
+    thumb = next(face for face in faces if face.normal[2] > 0.99)
+    finger = next(face for face in faces if face.normal[2] < -0.99)
+    assert len(thumb.convex_pieces) > 1
+    sides = [face for face in faces if abs(face.normal[2]) < 0.9]
+    for side in sides:
+        n3 = thumb.normal
+        frame_s = thumb_plane(n3, unit(side.normal - (side.normal @ n3) * n3))
+        pieces = project_pieces((finger, side, thumb), frame_s)
+        direct = planar.from_pieces(pieces[0]).intersection(planar.from_pieces(pieces[2]))
+        carried = [FaceMap.of(thumb, frame_s).apply(p) for p in thumb_overlap(finger, thumb)]
+        region = planar.from_pieces(carried)
+        assert 0 < direct.area < planar.from_pieces(pieces[2]).area
+        assert region.area == pytest.approx(direct.area, rel=1e-12)
+        assert region.symmetric_difference(direct).area <= 1e-12 * direct.area
