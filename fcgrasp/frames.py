@@ -171,6 +171,25 @@ def project_pieces(faces, frame: PlaneFrame, maps=None) -> tuple[list[convex.Pol
     )
 
 
+def projected_box(face: Face, face_map: FaceMap) -> tuple[float, float, float, float]:
+    """The bounding box (x0, y0, x1, y1) of the face's pieces projected by ``face_map``.
+
+    Without projecting them: the same floats as the box of :func:`project_pieces`'s
+    points, since rounding is monotonic (the smallest ``m a + t`` is the smallest ``m a``
+    plus t), and most sets are rejected on their boxes (§3.1's nesting, step 1.1's
+    T^s_123) before their pieces are needed.
+    """
+    m00, m01, m10, m11 = face_map.m00, face_map.m01, face_map.m10, face_map.m11
+    xs = [m00 * a + m01 * b for a, b in face.piece_vertices]
+    ys = [m10 * a + m11 * b for a, b in face.piece_vertices]
+    return (
+        min(xs) + face_map.t0,
+        min(ys) + face_map.t1,
+        max(xs) + face_map.t0,
+        max(ys) + face_map.t1,
+    )
+
+
 def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:
     """A_i^J: the face projected on an auxiliary plane (a segment when seen edge-on)."""
     outer = frame.project(face.vertices)

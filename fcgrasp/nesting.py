@@ -14,7 +14,14 @@ from __future__ import annotations
 import shapely
 
 from fcgrasp import convex, planar
-from fcgrasp.frames import PlaneFrame, project_face, project_pieces, thumb_plane
+from fcgrasp.frames import (
+    FaceMap,
+    PlaneFrame,
+    project_face,
+    project_pieces,
+    projected_box,
+    thumb_plane,
+)
 from fcgrasp.polyhedron import Face
 from fcgrasp.tolerances import TIE, Tolerances
 
@@ -22,21 +29,20 @@ from fcgrasp.tolerances import TIE, Tolerances
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
     """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
     frame = thumb_plane(faces[2].normal, None)
-    return nested_stage(faces, frame, project_pieces(faces, frame), tol)
+    maps = [FaceMap.of(face, frame) for face in faces]
+    boxes = [projected_box(face, face_map) for face, face_map in zip(faces, maps, strict=True)]
+    return nested_stage(faces, frame, maps, boxes, tol)
 
 
-def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | None:
+def nested_stage(faces, frame: PlaneFrame, maps, boxes, tol: Tolerances) -> str | None:
     """The nesting verdict from the fingers' projections on a plane parallel to A3.
 
-    Only fingers whose projected bounding boxes nest (within ``tol.tie``) can nest, so
-    the containment test (:func:`_inside`) runs for those alone. The side faces of a
+    ``maps`` project the faces on the plane and ``boxes`` are their projections'
+    bounding boxes (:func:`~fcgrasp.frames.projected_box`). Only fingers whose boxes
+    nest (within ``tol.tie``) can nest, so the containment test (:func:`_inside`), and
+    the projection of the pieces it needs, run for those alone. The side faces of a
     prism project with exactly equal heights, so both tests must allow float noise.
     """
-    boxes = []
-    for pieces in pieces_s[:2]:
-        xs = [x for piece in pieces for x, _ in piece]
-        ys = [y for piece in pieces for _, y in piece]
-        boxes.append((min(xs), min(ys), max(xs), max(ys)))
     slack = tol.tie
     for inner, outer in ((0, 1), (1, 0)):
         (ax0, ay0, ax1, ay1), (bx0, by0, bx1, by1) = boxes[inner], boxes[outer]
@@ -45,8 +51,7 @@ def nested_stage(faces, frame: PlaneFrame, pieces_s, tol: Tolerances) -> str | N
             boxed
             and ay1 <= by1 + slack
             and _inside(
-                pieces_s[inner],
-                pieces_s[outer],
+                *project_pieces((faces[inner], faces[outer]), frame, (maps[inner], maps[outer])),
                 faces,
                 frame,
                 (inner, outer),

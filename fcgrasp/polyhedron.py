@@ -86,6 +86,12 @@ class Face:
             return (outline,)
         return convex_partition(self.to_2d(self.triangles.reshape(-1, 3)).reshape(-1, 3, 2))
 
+    @cached_property
+    def piece_vertices(self) -> tuple[tuple[float, float], ...]:
+        """The distinct vertices of :attr:`convex_pieces`, in their coordinates: all that
+        the bounding box of the face's projection needs (:func:`fcgrasp.frames.projected_box`)."""
+        return tuple(dict.fromkeys(point for piece in self.convex_pieces for point in piece))
+
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The cross product of two 3-vectors (np.cross is slow on single vectors)."""

@@ -37,7 +37,14 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from fcgrasp import convex, planar
-from fcgrasp.frames import FaceMap, PlaneFrame, project_face, project_pieces, thumb_plane
+from fcgrasp.frames import (
+    FaceMap,
+    PlaneFrame,
+    project_face,
+    project_pieces,
+    projected_box,
+    thumb_plane,
+)
 from fcgrasp.nesting import nested_stage
 from fcgrasp.polyhedron import Face
 from fcgrasp.tolerances import TIE, Tolerances
@@ -102,8 +109,8 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     frame_s = thumb_plane(n3, bisector)
     verdict = Verdict(faces, tol, frame_s)
     maps_s = [FaceMap.of(face, frame_s) for face in faces]
-    pieces_s = project_pieces(faces, frame_s, maps_s)
-    nested = nested_stage(faces, frame_s, pieces_s, tol)
+    boxes_s = [projected_box(face, map_s) for face, map_s in zip(faces, maps_s, strict=True)]
+    nested = nested_stage(faces, frame_s, maps_s, boxes_s, tol)
     if nested is not None:
         return verdict(nested)
     if bisector is None:
@@ -112,7 +119,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     maps_l = [FaceMap.of(face, frame_l) for face in faces]
 
     # Step 1.1: T^s_123, the common band along n_b^s.
-    t_s = planar.common_interval([convex.extent(p, Y_AXIS) for p in pieces_s], tol.tie)
+    t_s = planar.common_interval([(box[1], box[3]) for box in boxes_s], tol.tie)
     if t_s is None:
         return verdict("3.2 non-parallel step 1.1: T^s_123 empty")
     # Step 1.2: A_is, the faces' parts whose projection lies in T^s.
@@ -150,6 +157,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
         return verdict("3.2 non-parallel step 5: F^s_ig empty")
 
     refined = _refined_band(a_ig, f_ig, maps_s, maps_l, n_l, center_l, tol)
+    pieces_s = project_pieces(faces, frame_s, maps_s)
     return verdict(
         "accepted",
         f_region=hull_in_band(pieces_s, refined or f_ig),
@@ -289,8 +297,8 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     frame_s = thumb_plane(n3, n2s)
     verdict = Verdict(faces, tol, frame_s)
     maps_s = [FaceMap.of(face, frame_s) for face in faces]
-    pieces_s = project_pieces(faces, frame_s, maps_s)
-    nested = nested_stage(faces, frame_s, pieces_s, tol)
+    boxes_s = [projected_box(face, map_s) for face, map_s in zip(faces, maps_s, strict=True)]
+    nested = nested_stage(faces, frame_s, maps_s, boxes_s, tol)
     if nested is not None:
         return verdict(nested)
     if n2s is None:
@@ -299,10 +307,11 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     if sum(convex.area(piece) for piece in a13) <= tol.area:
         return verdict("3.2 simple step 1: A^s_13 empty")
     f_band = planar.common_interval(
-        [convex.extent(a13, Y_AXIS), convex.extent(pieces_s[1], Y_AXIS)], tol.tie
+        [convex.extent(a13, Y_AXIS), (boxes_s[1][1], boxes_s[1][3])], tol.tie
     )
     if f_band is None:
         return verdict("3.2 simple step 2: F^s_123 empty")
+    pieces_s = project_pieces(faces, frame_s, maps_s)
     return verdict(
         "accepted",
         f_region=hull_in_band((a13, pieces_s[1]), f_band),
