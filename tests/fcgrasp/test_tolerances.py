@@ -9,6 +9,7 @@ import pytest
 from scipy.spatial.distance import pdist
 from scipy.spatial.transform import Rotation
 
+from fcgrasp.frames import FaceMap, projected_box
 from fcgrasp.nesting import nested_stage
 from fcgrasp.tolerances import Tolerances, object_diameter
 
@@ -46,6 +47,11 @@ def test_a_projection_is_inside_another_only_up_to_the_tie(poke, inside):
     times the tie is not, though its area is far below a tie-wide sliver along the border."""
     tol = Tolerances.for_size(100.0)
     triangle = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]
-    faces = tuple(types.SimpleNamespace(area=1.0) for _ in range(3))
-    verdict = nested_stage(faces, None, [[_kite(2 * poke)], [triangle]], tol)
+    faces = tuple(
+        types.SimpleNamespace(area=1.0, convex_pieces=(piece,), piece_vertices=tuple(piece))
+        for piece in (_kite(2 * poke), triangle, triangle)
+    )
+    same = FaceMap(1.0, 0.0, 0.0, 1.0, 0.0, 0.0)  # the faces' own coordinates are the plane's
+    boxes = [projected_box(face, same) for face in faces]
+    verdict = nested_stage(faces, None, (same,) * 3, boxes, tol)
     assert verdict == ("3.1: A^s_1 inside A^s_2" if inside else None)
