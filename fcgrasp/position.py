@@ -225,13 +225,21 @@ def _preimage(pieces, face_map: FaceMap, region: convex.Polygon, radius: float):
 
 
 def hull_in_band(pieces_by_face, interval) -> convex.Polygon:
-    """F^s: the convex hull of the parts of the projected regions inside the band (y)."""
-    points = [
-        point
-        for pieces in pieces_by_face
-        for piece in pieces
-        for point in convex.clip_band(piece, Y_AXIS, *interval)
-    ]
+    """F^s: the convex hull of the parts of the projected regions inside the band (y).
+
+    A piece wholly inside the band is what its clips would give back, the same points, and
+    one wholly beyond an edge gives nothing: only the pieces across an edge are clipped.
+    """
+    lo, hi = interval
+    points = []
+    for pieces in pieces_by_face:
+        for piece in pieces:
+            ys = [y for _, y in piece]
+            low, high = min(ys), max(ys)
+            if lo <= low and high <= hi:
+                points += piece
+            elif high >= lo and low <= hi:
+                points += convex.clip_band(piece, Y_AXIS, lo, hi)
     return convex.hull(points)
 
 
