@@ -58,7 +58,7 @@ def double_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     return verdict(
         "accepted",
         f_region=hull_in_band(pieces_s, f_band),
-        pieces_s=pieces_s,
+        pieces_s=pieces_s[:2],
         regions={"F^s_ig": f_band, "e_A1A2": "L_c" if uses_lc else "e"},
     )
 

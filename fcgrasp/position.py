@@ -58,7 +58,7 @@ class PositionResult:
     """The outcome of §3.2 for one set; ``regions`` keeps named 2-D regions for figures.
 
     ``f_region`` (F^s) is a convex polygon of Π_s (:mod:`fcgrasp.convex`);
-    ``pieces_s`` are the faces' convex pieces projected on Π_s, and
+    ``pieces_s`` are the fingers' convex pieces projected on Π_s (for A^s_ov), and
     :attr:`projections` the projections A_i^s as shapely regions.
     """
 
@@ -161,7 +161,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     return verdict(
         "accepted",
         f_region=hull_in_band(pieces_s, refined or f_ig),
-        pieces_s=pieces_s,
+        pieces_s=pieces_s[:2],
         regions={"T^s_123": t_s, "T^l_123": t_l, "F^s_ig": f_ig, "frame_l": frame_l},
     )
 
@@ -319,7 +319,7 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     )
     if f_band is None:
         return verdict("3.2 simple step 2: F^s_123 empty")
-    pieces_s = project_pieces(faces, frame_s, maps_s)
+    pieces_s = project_pieces(faces[:2], frame_s, maps_s[:2])  # A3 enters F^s as A^s_13
     return verdict(
         "accepted",
         f_region=hull_in_band((a13, pieces_s[1]), f_band),
