@@ -122,8 +122,8 @@ def pairwise_intersections(polygons: Sequence[Polygon], convexes: Sequence[Polyg
     Pairs whose bounding boxes are apart are skipped: their intersection is empty (the
     clips could leave at most a rounding-sized sliver). The boxes are computed once per
     polygon, so a pair that cannot meet costs four comparisons instead of the clips that
-    empty it: between two faces of many pieces most pairs are such (random_urdfs: 94 %
-    of the intersections the planner asked for were empty).
+    empty it: between two faces of many pieces most pairs are such (on 30 random_urdfs
+    objects, 94 % of the intersections the planner asked for were empty).
     """
     boxes = [_box(q) for q in convexes]
     for p in polygons:

@@ -334,7 +334,7 @@ def thumb_overlap(finger: Face, thumb: Face) -> tuple[convex.Polygon, ...]:
 
     A1 is parallel to A3, and Π_s is parallel to A3 whatever the set's A2 (which only
     turns Π_s's axes about n3), so the overlap is the same region for every A2: made
-    once per pair of faces (random_urdfs: 17,310 simple sets had 2,036 such pairs) and
+    once per pair of faces (30 random_urdfs objects: 17,310 simple sets, 2,036 pairs) and
     carried onto each set's Π_s by A3's own projection. Cached per face objects, which
     are immutable and hash by identity (as :func:`fcgrasp.frames.face_polygon`).
     """
