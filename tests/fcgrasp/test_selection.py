@@ -407,3 +407,43 @@ def test_the_thumb_overlap_is_the_faces_overlap_on_each_sets_plane(angle):
         assert 0 < direct.area < planar.from_pieces(pieces[2]).area
         assert region.area == pytest.approx(direct.area, rel=1e-12)
         assert region.symmetric_difference(direct).area <= 1e-12 * direct.area
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000))
+def test_a_projected_box_is_the_box_of_the_projected_pieces_bit_for_bit(seed):
+    """:func:`projected_box` reads the face's own vertices; the box of its projected pieces,
+    float for float, on the faces of an U-shaped prism turned at random (faces of one and of
+    several convex pieces) and a plane of any normal."""
+    from fcgrasp.frames import FaceMap, frame_from_x, project_pieces, projected_box
+
+    rng = np.random.default_rng(seed)
+    outline = np.array([[0, 0], [3, 0], [3, 2], [2, 2], [2, 1], [1, 1], [1, 2], [0, 2]]) * 0.01
+    mesh = shapes.prism(outline, 0.02)
+    mesh.apply_transform(trimesh.transformations.random_rotation_matrix(rng.random(3)))
+    mesh.apply_translation(rng.normal(size=3) * 0.1)
+    frame = frame_from_x(rng.normal(size=3), rng.normal(size=3))
+    for face in solid(mesh).faces:
+        face_map = FaceMap.of(face, frame)
+        (pieces,) = project_pieces((face,), frame, (face_map,))
+        xs = [x for piece in pieces for x, _ in piece]
+        ys = [y for piece in pieces for _, y in piece]
+        assert projected_box(face, face_map) == (min(xs), min(ys), max(xs), max(ys))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 10_000), st.floats(-1.0, 1.0), st.floats(0.0, 1.5))
+def test_f_s_keeps_whole_pieces_exactly_as_their_clips_would(seed, lo, width):
+    """:func:`hull_in_band` clips only the pieces across the band's edges: the same hull,
+    float for float, as clipping every piece, pieces touching an edge included."""
+    from fcgrasp import convex
+    from fcgrasp.position import Y_AXIS, hull_in_band
+
+    rng = np.random.default_rng(seed)
+    pieces = []
+    for _ in range(6):
+        points = rng.uniform(-1, 1, size=(5, 2)) * rng.uniform(0.05, 0.5) + rng.uniform(-1, 1, 2)
+        pieces.append(convex.hull(map(tuple, points.tolist())))
+    pieces.append(convex.square((0.0, lo + 0.1), 0.1))  # its lower edge on the band's edge
+    everything = [p for piece in pieces for p in convex.clip_band(piece, Y_AXIS, lo, lo + width)]
+    assert hull_in_band([pieces[:3], pieces[3:]], (lo, lo + width)) == convex.hull(everything)
