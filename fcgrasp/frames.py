@@ -190,6 +190,13 @@ def projected_box(face: Face, face_map: FaceMap) -> tuple[float, float, float, f
     )
 
 
+def maps_and_boxes(faces, frame: PlaneFrame) -> tuple[list[FaceMap], list[tuple]]:
+    """The faces' projections on a plane and their bounding boxes (:func:`projected_box`):
+    what §3.1's nesting test and §3.2's first steps read before any piece is projected."""
+    maps = [FaceMap.of(face, frame) for face in faces]
+    return maps, [projected_box(face, face_map) for face, face_map in zip(faces, maps, strict=True)]
+
+
 def project_face(face: Face, frame: PlaneFrame, tol: float) -> BaseGeometry:
     """A_i^J: the face projected on an auxiliary plane (a segment when seen edge-on)."""
     outer = frame.project(face.vertices)

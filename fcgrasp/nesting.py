@@ -14,14 +14,7 @@ from __future__ import annotations
 import shapely
 
 from fcgrasp import convex, planar
-from fcgrasp.frames import (
-    FaceMap,
-    PlaneFrame,
-    project_face,
-    project_pieces,
-    projected_box,
-    thumb_plane,
-)
+from fcgrasp.frames import PlaneFrame, maps_and_boxes, project_face, project_pieces, thumb_plane
 from fcgrasp.polyhedron import Face
 from fcgrasp.tolerances import TIE, Tolerances
 
@@ -29,16 +22,14 @@ from fcgrasp.tolerances import TIE, Tolerances
 def fingers_nested(faces: tuple[Face, Face, Face], tol: Tolerances) -> str | None:
     """§3.1's exclusion of A1^s ⊂ A2^s (or the reverse), on the plane parallel to A3."""
     frame = thumb_plane(faces[2].normal, None)
-    maps = [FaceMap.of(face, frame) for face in faces]
-    boxes = [projected_box(face, face_map) for face, face_map in zip(faces, maps, strict=True)]
-    return nested_stage(faces, frame, maps, boxes, tol)
+    return nested_stage(faces, frame, *maps_and_boxes(faces, frame), tol)
 
 
 def nested_stage(faces, frame: PlaneFrame, maps, boxes, tol: Tolerances) -> str | None:
     """The nesting verdict from the fingers' projections on a plane parallel to A3.
 
     ``maps`` project the faces on the plane and ``boxes`` are their projections'
-    bounding boxes (:func:`~fcgrasp.frames.projected_box`). Only fingers whose boxes
+    bounding boxes (:func:`~fcgrasp.frames.maps_and_boxes`). Only fingers whose boxes
     nest (within ``tol.tie``) can nest, so the containment test (:func:`_inside`), and
     the projection of the pieces it needs, run for those alone. The side faces of a
     prism project with exactly equal heights, so both tests must allow float noise.

@@ -40,9 +40,9 @@ from fcgrasp import convex, planar
 from fcgrasp.frames import (
     FaceMap,
     PlaneFrame,
+    maps_and_boxes,
     project_face,
     project_pieces,
-    projected_box,
     thumb_plane,
 )
 from fcgrasp.nesting import nested_stage
@@ -108,8 +108,7 @@ def non_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, tol: Tolerance
     bisector = None if n1s is None or n2s is None else unit(n1s - n2s)
     frame_s = thumb_plane(n3, bisector)
     verdict = Verdict(faces, tol, frame_s)
-    maps_s = [FaceMap.of(face, frame_s) for face in faces]
-    boxes_s = [projected_box(face, map_s) for face, map_s in zip(faces, maps_s, strict=True)]
+    maps_s, boxes_s = maps_and_boxes(faces, frame_s)
     nested = nested_stage(faces, frame_s, maps_s, boxes_s, tol)
     if nested is not None:
         return verdict(nested)
@@ -304,8 +303,7 @@ def simple_opposite_parallel(faces: tuple[Face, Face, Face], com: np.ndarray, to
     n2s = unit(project_on_plane(n2, n3))
     frame_s = thumb_plane(n3, n2s)
     verdict = Verdict(faces, tol, frame_s)
-    maps_s = [FaceMap.of(face, frame_s) for face in faces]
-    boxes_s = [projected_box(face, map_s) for face, map_s in zip(faces, maps_s, strict=True)]
+    maps_s, boxes_s = maps_and_boxes(faces, frame_s)
     nested = nested_stage(faces, frame_s, maps_s, boxes_s, tol)
     if nested is not None:
         return verdict(nested)
